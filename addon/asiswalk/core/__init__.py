@@ -1,0 +1,8 @@
+"""The Blender-free layer: numpy in, numpy out, over the native module."""
+from .errors import (AsiswalkError, CancelledError, FormatError, InputFileError,
+                     ModelFormatError, MotionFormatError, ParameterError, ScanFormatError)
+
+__all__ = [
+    "AsiswalkError", "CancelledError", "FormatError", "InputFileError", "ModelFormatError",
+    "MotionFormatError", "ParameterError", "ScanFormatError",
+]

@@ -1,0 +1,1 @@
+"""Subcommands of ``python -m asiswalk`` (one module each)."""

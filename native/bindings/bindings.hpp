@@ -1,0 +1,14 @@
+#pragma once
+// One bind_<folder>() per core folder, each in its own file; module.cpp calls them.
+#include <pybind11/pybind11.h>
+
+namespace asiswalk::bindings {
+
+void bind_errors(pybind11::module_& m);
+void bind_io(pybind11::module_& m);
+void bind_env(pybind11::module_& m);
+void bind_route(pybind11::module_& m);
+void bind_body(pybind11::module_& m);
+void bind_gait(pybind11::module_& m);
+
+}  // namespace asiswalk::bindings
