@@ -1,0 +1,15 @@
+# Benchmarks: each bench/*.cpp is one executable linked to the whole core and,
+# when found, to PCL (the peer several issues name). Built with
+# -DASISWALK_BUILD_BENCH=ON; see BENCHMARKS.md for the commands and figures.
+find_package(PCL 1.12 QUIET COMPONENTS common io features filters segmentation search kdtree)
+file(GLOB bench_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+foreach(src ${bench_sources})
+  get_filename_component(name "${src}" NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE asiswalk_core)
+  if(PCL_FOUND)
+    target_include_directories(${name} PRIVATE ${PCL_INCLUDE_DIRS})
+    target_link_libraries(${name} PRIVATE ${PCL_LIBRARIES})
+    target_compile_definitions(${name} PRIVATE ASISWALK_HAVE_PCL=1 ${PCL_DEFINITIONS})
+  endif()
+endforeach()
