@@ -42,6 +42,7 @@ target_link_libraries(asiswalk_base ${_scope} Eigen3::Eigen nanoflann::nanoflann
 asiswalk_folder_library(cloud "${ASISWALK_CORE_DIR}/cloud" asiswalk_base)
 asiswalk_folder_library(io    "${ASISWALK_CORE_DIR}/io"    asiswalk_cloud asiswalk_base)
 asiswalk_folder_library(env   "${ASISWALK_CORE_DIR}/env"   asiswalk_cloud asiswalk_base)
+asiswalk_folder_library(sim   "${ASISWALK_CORE_DIR}/sim"   asiswalk_cloud asiswalk_base)
 asiswalk_folder_library(route "${ASISWALK_CORE_DIR}/route" asiswalk_env asiswalk_base)
 asiswalk_folder_library(body  "${ASISWALK_CORE_DIR}/body"  asiswalk_base)
 asiswalk_folder_library(gait  "${ASISWALK_CORE_DIR}/gait"  asiswalk_body asiswalk_route
@@ -49,7 +50,7 @@ asiswalk_folder_library(gait  "${ASISWALK_CORE_DIR}/gait"  asiswalk_body asiswal
 
 # Everything, for the bindings and benchmarks.
 add_library(asiswalk_core INTERFACE)
-target_link_libraries(asiswalk_core INTERFACE asiswalk_io asiswalk_gait asiswalk_route
+target_link_libraries(asiswalk_core INTERFACE asiswalk_sim asiswalk_io asiswalk_gait asiswalk_route
                       asiswalk_env asiswalk_body asiswalk_cloud asiswalk_base)
 
 if(ASISWALK_BUILD_TESTS)
