@@ -31,8 +31,8 @@ stamp="$VENV/.requirements.sha256"
 want="$(sha256sum "$REQ" | cut -d' ' -f1)"
 if [ "$(cat "$stamp" 2>/dev/null)" != "$want" ]; then
   say "installing Python packages into .venv"
-  "$VENV/bin/python" -m pip install -q --upgrade pip
-  "$VENV/bin/python" -m pip install -q -r "$REQ"
+  "$VENV/bin/python" -m pip install -q --no-cache-dir --upgrade pip
+  "$VENV/bin/python" -m pip install -q --no-cache-dir -r "$REQ"
   echo "$want" > "$stamp"
 fi
 # `python -m asiswalk` in the venv finds the package in addon/.
@@ -48,8 +48,9 @@ cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release \
 cmake --build "$BUILD" -j2
 
 # Debian's Blender finds the add-on in its user add-on folder (a link to addon/asiswalk).
-# A folder or a link of someone else's is left alone.
-if command -v blender >/dev/null; then
+# A folder or a link of someone else's is left alone. The tests do not need it
+# (they put addon/ on sys.path) and set ASISWALK_LINK_ADDON=0 to write nothing outside the clone.
+if [ "${ASISWALK_LINK_ADDON:-1}" = 1 ] && command -v blender >/dev/null; then
   bver="$(blender --version 2>/dev/null | sed -n 's/^Blender \([0-9]*\.[0-9]*\).*/\1/p' | head -1)"
   if [ -n "$bver" ]; then
     addons="${XDG_CONFIG_HOME:-$HOME/.config}/blender/$bver/scripts/addons"

@@ -7,7 +7,8 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
 BUILD="${ASISWALK_BUILD_DIR:-$ROOT/build}"
-ASISWALK_CMAKE_ARGS="-DASISWALK_BUILD_TESTS=ON ${ASISWALK_CMAKE_ARGS:-}" bash scripts/bootstrap.sh
+ASISWALK_LINK_ADDON=0 ASISWALK_CMAKE_ARGS="-DASISWALK_BUILD_TESTS=ON ${ASISWALK_CMAKE_ARGS:-}" \
+  bash scripts/bootstrap.sh
 
 status=0
 echo "== C++ unit tests (ctest)"
