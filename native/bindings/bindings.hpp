@@ -10,5 +10,7 @@ void bind_env(pybind11::module_& m);
 void bind_route(pybind11::module_& m);
 void bind_body(pybind11::module_& m);
 void bind_gait(pybind11::module_& m);
+void bind_cloud(pybind11::module_& m);
+void bind_sim(pybind11::module_& m);
 
 }  // namespace asiswalk::bindings
