@@ -33,7 +33,9 @@ def make_sample():
         horizontal_step_deg=0.25, vertical_step_deg=0.25, max_elevation_deg=40.0,
         max_range=12.0, range_noise_sigma=0.0025, seed=1))
     keys = np.floor(scan.positions.astype(np.float64) / THIN_CELL).astype(np.int64)
-    _, first = np.unique(keys, axis=0, return_index=True)
+    keys -= keys.min(axis=0)          # pack (kx, ky, kz) into one sortable 63-bit key
+    packed = (keys[:, 0] << 42) | (keys[:, 1] << 21) | keys[:, 2]
+    _, first = np.unique(packed, return_index=True)
     first.sort()   # keep scan order
     return scene, scan.positions[first], scan.station[first]
 
