@@ -6,7 +6,7 @@ in order.
 import importlib
 
 # Modules whose CLASSES are registered, in order (panels after operators).
-_MODULES = ()
+_MODULES = ("operators_scan", "panels", "menus")
 
 
 def _modules():
