@@ -67,7 +67,7 @@ def octahedra_mesh(name, centres, colors_srgb, radius):
     return mesh
 
 
-def frame_camera(scene, points, resolution, view_direction=(-0.55, -1.0, 0.75), margin=1.06):
+def frame_camera(scene, points, resolution, view_direction=(-0.45, -0.8, 1.6), margin=1.06):
     """An orthographic camera looking along -``view_direction`` that frames every
     point of ``points`` (world, (N,3)); returns the camera object (scene.camera)."""
     forward = -Vector(view_direction).normalized()  # the camera looks along -Z
