@@ -13,7 +13,9 @@ import sys
 from .errors import AsiswalkError
 
 # command name -> module under asiswalk.core.commands
-COMMANDS = {}
+COMMANDS = {
+    "info": "info",
+}
 
 
 def build_parser() -> argparse.ArgumentParser:
