@@ -136,15 +136,15 @@ inline Stairs make_stairs(int steps = 10, float riser = 0.17f, float tread = 0.2
 
 // Ramp up +x at `angle_deg` between a lower landing (surface 0, x in [-2, 0]) and an
 // upper landing (surface 2); the ramp is surface 1; walls at y = 0 and y = width.
-struct Ramp {
+struct RampScene {
   LabelledCloud cloud;
   float angle_deg, run, width, rise;
 };
 
-inline Ramp make_ramp(float angle_deg = 6.0f, float run = 4.0f, float width = 1.5f,
+inline RampScene make_ramp(float angle_deg = 6.0f, float run = 4.0f, float width = 1.5f,
                       unsigned seed = 9) {
   float g = std::tan(angle_deg * 3.14159265f / 180.0f);
-  Ramp r{{}, angle_deg, run, width, run * g};
+  RampScene r{{}, angle_deg, run, width, run * g};
   Sampler sm(seed);
   auto& c = r.cloud;
   sm.patch(c, -2.0f, 0, 0, width, 0, 0);

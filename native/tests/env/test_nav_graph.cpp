@@ -156,7 +156,7 @@ TEST_CASE("stairs: treads joined bottom to top, kind StairTread, steps within h_
 }
 
 TEST_CASE("ramp nodes carry the local slope and kind Ramp; landings are Floor") {
-  Ramp r = make_ramp(6.0f);
+  RampScene r = make_ramp(6.0f);
   const NavGraph g = build(r.cloud).graph;
   int mid = nearest_node(g, 0.5f * r.run, 0.75f, 0.5f * r.rise);
   CHECK(g.node_kind[mid] == int(NodeKind::Ramp));
