@@ -1,0 +1,392 @@
+#include "asiswalk/route/trajectory.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "asiswalk/env/kd_index.hpp"
+#include "asiswalk/error.hpp"
+#include "asiswalk/route/path_cost.hpp"
+
+namespace asiswalk::route {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+void check(const TrajectoryOptions& o) {
+  auto in = [](float x, float lo, float hi) { return x >= lo && x <= hi; };
+  if (!(o.pelvis_height_m > 0 && o.pelvis_height_m <= 3)) throw ParameterError("pelvis_height_m", "must be in (0, 3] m");
+  if (!in(o.spacing_m, 0.01f, 5)) throw ParameterError("spacing_m", "must be in [0.01, 5] m");
+  if (!in(o.half_width_m, 0, 2)) throw ParameterError("half_width_m", "must be in [0, 2] m");
+  if (!in(o.margin_m, 0, 2)) throw ParameterError("margin_m", "must be in [0, 2] m");
+  if (!(o.obstacle_band_high_m > o.obstacle_band_low_m) || !std::isfinite(o.obstacle_band_high_m) ||
+      !std::isfinite(o.obstacle_band_low_m))
+    throw ParameterError("obstacle_band_high_m", "must be finite and above obstacle_band_low_m");
+  if (!(o.curvature_weight_m2 >= 0) || !std::isfinite(o.curvature_weight_m2))
+    throw ParameterError("curvature_weight_m2", "must be finite and >= 0");
+  if (!(o.fidelity_weight >= 0) || !std::isfinite(o.fidelity_weight))
+    throw ParameterError("fidelity_weight", "must be finite and >= 0");
+  if (o.iterations < 1 || o.iterations > 1000) throw ParameterError("iterations", "must be in [1, 1000]");
+}
+
+// A polyline with per-vertex surface z and radius, sampled by 3-D arc length.
+struct Polyline {
+  std::vector<std::array<double, 3>> p;  // x, y, surface z
+  std::vector<double> r;
+  std::vector<double> s;  // cumulative arc length
+  void finish() {
+    s.assign(p.size(), 0);
+    for (std::size_t i = 1; i < p.size(); ++i) {
+      const double dx = p[i][0] - p[i - 1][0], dy = p[i][1] - p[i - 1][1], dz = p[i][2] - p[i - 1][2];
+      s[i] = s[i - 1] + std::sqrt(dx * dx + dy * dy + dz * dz);
+    }
+  }
+  double length() const { return s.empty() ? 0 : s.back(); }
+  // Position and radius at arc length t (clamped).
+  void at(double t, std::array<double, 3>& q, double& radius) const {
+    const std::size_t n = p.size();
+    if (t <= 0 || n == 1) { q = p[0]; radius = r[0]; return; }
+    if (t >= s.back()) { q = p[n - 1]; radius = r[n - 1]; return; }
+    const std::size_t k = static_cast<std::size_t>(std::upper_bound(s.begin(), s.end(), t) - s.begin()) - 1;
+    const double span = s[k + 1] - s[k];
+    const double u = span > 0 ? (t - s[k]) / span : 0;
+    for (int d = 0; d < 3; ++d) q[d] = p[k][d] + u * (p[k + 1][d] - p[k][d]);
+    radius = r[k] + u * (r[k + 1] - r[k]);
+  }
+};
+
+// Nearest point in plan on the segments of `line` whose arc range meets [s_lo, s_hi]:
+// its position (x, y, surface z), radius and arc length.
+struct Near {
+  double x = 0, y = 0, z = 0, r = 0, s = 0;
+};
+Near nearest_on(const Polyline& line, double px, double py, double s_lo, double s_hi) {
+  Near best;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  const std::size_t n = line.p.size();
+  if (n == 1) return Near{line.p[0][0], line.p[0][1], line.p[0][2], line.r[0], 0};
+  std::size_t k = static_cast<std::size_t>(std::upper_bound(line.s.begin(), line.s.end(), s_lo) - line.s.begin());
+  k = k > 0 ? k - 1 : 0;
+  for (; k + 1 < n && line.s[k] <= s_hi; ++k) {
+    const auto& a = line.p[k];
+    const auto& b = line.p[k + 1];
+    const double ux = b[0] - a[0], uy = b[1] - a[1];
+    const double len2 = ux * ux + uy * uy;
+    double t = len2 > 1e-18 ? ((px - a[0]) * ux + (py - a[1]) * uy) / len2 : 0.0;
+    t = std::clamp(t, 0.0, 1.0);
+    const double qx = a[0] + t * ux, qy = a[1] + t * uy;
+    const double d2 = (px - qx) * (px - qx) + (py - qy) * (py - qy);
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best = Near{qx, qy, a[2] + t * (b[2] - a[2]), line.r[k] + t * (line.r[k + 1] - line.r[k]),
+                  line.s[k] + t * (line.s[k + 1] - line.s[k])};
+    }
+  }
+  return best;
+}
+
+// Cholesky factorisation of a symmetric positive-definite band matrix, bandwidth p:
+// entry (i, j), i - p <= j <= i, at a[i * (p + 1) + (i - j)].
+void banded_cholesky_solve(std::vector<double>& a, std::size_t n, std::size_t p, std::vector<double>& b) {
+  const std::size_t w = p + 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t j0 = i > p ? i - p : 0;
+    for (std::size_t j = j0; j <= i; ++j) {
+      double s = a[i * w + (i - j)];
+      const std::size_t k0 = std::max(j0, j > p ? j - p : 0);
+      for (std::size_t k = k0; k < j; ++k) s -= a[i * w + (i - k)] * a[j * w + (j - k)];
+      if (i == j) a[i * w] = std::sqrt(std::max(s, 1e-300));
+      else a[i * w + (i - j)] = s / a[j * w];
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {  // L y = b
+    double s = b[i];
+    for (std::size_t k = i > p ? i - p : 0; k < i; ++k) s -= a[i * w + (i - k)] * b[k];
+    b[i] = s / a[i * w];
+  }
+  for (std::size_t i = n; i-- > 0;) {  // L^T x = y
+    double s = b[i];
+    for (std::size_t k = i + 1; k < std::min(n, i + p + 1); ++k) s -= a[k * w + (k - i)] * b[k];
+    b[i] = s / a[i * w];
+  }
+}
+
+// Wall/obstacle points near the route that lie in the body's height band, in a plan kd-tree.
+class ObstacleField {
+ public:
+  ObstacleField(const float* pts, std::size_t m, const Polyline& raw, double reach, double band_lo,
+                double band_hi)
+      : band_lo_(band_lo), band_hi_(band_hi) {
+    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+    for (const auto& q : raw.p)
+      for (int d = 0; d < 3; ++d) { lo[d] = std::min(lo[d], q[d]); hi[d] = std::max(hi[d], q[d]); }
+    for (std::size_t k = 0; k < m; ++k) {
+      const float* q = &pts[3 * k];
+      if (q[0] >= lo[0] - reach && q[0] <= hi[0] + reach && q[1] >= lo[1] - reach &&
+          q[1] <= hi[1] + reach && q[2] >= lo[2] + band_lo && q[2] <= hi[2] + band_hi)
+        local_.insert(local_.end(), q, q + 3);
+    }
+    index_ = std::make_unique<env::KdIndex<2>>(local_.data(), local_.size() / 3, 3);
+  }
+  bool empty() const { return local_.empty(); }
+  // Nearest point within `radius` (plan) whose height above `surface_z` is in the band.
+  bool nearest(double x, double y, double surface_z, double radius, double& ox, double& oy) const {
+    if (local_.empty()) return false;
+    const float q[2] = {static_cast<float>(x), static_cast<float>(y)};
+    index_->within(q, static_cast<float>(radius), found_);
+    for (const auto& [k, d] : found_) {
+      const double above = local_[3 * k + 2] - surface_z;
+      if (above < band_lo_ || above > band_hi_) continue;
+      ox = local_[3 * k];
+      oy = local_[3 * k + 1];
+      return true;
+    }
+    return false;
+  }
+
+ private:
+  double band_lo_, band_hi_;
+  std::vector<float> local_;
+  std::unique_ptr<env::KdIndex<2>> index_;
+  mutable std::vector<std::pair<std::uint32_t, float>> found_;
+};
+
+// One linearised constraint n . p <= n . t (tube) or n . p >= n . t (obstacle), as a
+// penalty on the normal component only, so the sample slides freely along it.
+struct Plane {
+  double nx = 0, ny = 0, tx = 0, ty = 0;
+};
+
+// Constraints of a sample at (x, y) with nearest S^O point q: the tube (within r(q) - c of
+// S^O) and the nearest obstacle point (at least c away, pushed toward S^O's side).
+int constraints_at(double x, double y, const Near& q, double c, const ObstacleField& field, Plane out[2]) {
+  int count = 0;
+  const double delta = std::max(0.0, q.r - c);
+  const double dx = x - q.x, dy = y - q.y, d = std::hypot(dx, dy);
+  if (d > delta + 1e-9) {
+    out[count++] = Plane{dx / d, dy / d, q.x + delta * dx / d, q.y + delta * dy / d};
+  }
+  double ox, oy;
+  if (c > 0 && field.nearest(x, y, q.z, c, ox, oy)) {
+    double nx = q.x - ox, ny = q.y - oy, nn = std::hypot(nx, ny);
+    if (nn < 1e-9) { nx = x - ox; ny = y - oy; nn = std::hypot(nx, ny); }
+    if (nn < 1e-9) { nx = 1; ny = 0; nn = 1; }
+    nx /= nn; ny /= nn;
+    if (nx * (x - ox) + ny * (y - oy) < c - 1e-9) out[count++] = Plane{-nx, -ny, ox + c * nx, oy + c * ny};
+  }
+  return count;  // each as n . p <= n . t
+}
+
+// Moves (x, y) onto the feasible side of its constraints (a few alternating rounds).
+void project(double& x, double& y, const Near& q, double c, const ObstacleField& field) {
+  for (int round = 0; round < 6; ++round) {
+    Plane planes[2];
+    const int n = constraints_at(x, y, q, c, field, planes);
+    if (n == 0) return;
+    for (int k = 0; k < n; ++k) {
+      const Plane& pl = planes[k];
+      const double excess = pl.nx * (x - pl.tx) + pl.ny * (y - pl.ty);
+      if (excess > 0) { x -= excess * pl.nx; y -= excess * pl.ny; }
+    }
+  }
+}
+
+}  // namespace
+
+TrajectoryResult walking_trajectory(const env::NavGraph& g, const std::int32_t* path, std::size_t n,
+                                    const float* obstacles, std::size_t m, const TrajectoryOptions& o) {
+  check(o);
+  if (n == 0) throw ParameterError("path", "is empty");
+  const std::int32_t v = static_cast<std::int32_t>(g.node_count());
+  for (std::size_t i = 0; i < n; ++i)
+    if (path[i] < 0 || path[i] >= v) throw ParameterError("path", "entry " + std::to_string(i) + " is not a node");
+  TrajectoryResult r;
+  const double hp = o.pelvis_height_m;
+  const double c = static_cast<double>(o.half_width_m) + o.margin_m;
+
+  // S^O: node centres and common-region centroids (surface level here; + h_p Z on output).
+  Polyline raw;
+  for (std::size_t i = 0; i < n; ++i) {
+    const float* t = &g.node_position[3 * path[i]];
+    raw.p.push_back({t[0], t[1], t[2]});
+    raw.r.push_back(g.node_radius[path[i]]);
+    if (i + 1 < n) {
+      const std::int32_t j = find_edge(g, path[i], path[i + 1]);
+      if (j < 0)
+        throw ParameterError("path", "nodes " + std::to_string(path[i]) + " and " +
+                                         std::to_string(path[i + 1]) + " are not adjacent");
+      const float* q = &g.edge_region_centroid[3 * j];
+      raw.p.push_back({q[0], q[1], q[2]});
+      raw.r.push_back(0.5 * (g.node_radius[path[i]] + g.node_radius[path[i + 1]]));
+    }
+  }
+  raw.finish();
+  for (const auto& q : raw.p) {
+    r.initial_points.push_back(static_cast<float>(q[0]));
+    r.initial_points.push_back(static_cast<float>(q[1]));
+    r.initial_points.push_back(static_cast<float>(q[2] + hp));
+  }
+  r.initial_length_m = raw.length();
+
+  // Samples a_i on S^O, optimised every h (at most spacing_m, at least 0.2 m apart).
+  const double L = raw.length();
+  const double h_target = std::max(0.2, static_cast<double>(o.spacing_m));
+  const std::size_t N = L > 0 ? std::max<std::size_t>(2, static_cast<std::size_t>(std::ceil(L / h_target - 1e-9)) + 1) : 1;
+  const double h = N > 1 ? L / static_cast<double>(N - 1) : 0;
+  std::vector<std::array<double, 3>> anchor(N);
+  std::vector<double> x(N), y(N), sn(N);
+  for (std::size_t i = 0; i < N; ++i) {
+    double radius;
+    raw.at(h * static_cast<double>(i), anchor[i], radius);
+    x[i] = anchor[i][0];
+    y[i] = anchor[i][1];
+    sn[i] = h * static_cast<double>(i);
+  }
+  double r_max = 0;
+  for (double rr : raw.r) r_max = std::max(r_max, rr);
+  const ObstacleField field(obstacles, m, raw, r_max + c + 1.0, o.obstacle_band_low_m, o.obstacle_band_high_m);
+  const double window = 2.0;  // metres of S^O searched around a sample's last nearest point
+  auto near_of = [&](double px, double py, double s_prev) {
+    return nearest_on(raw, px, py, s_prev - window, s_prev + window);
+  };
+
+  if (N >= 3) {
+    // Penalty iterations: solve the quadratic energy plus normal penalties of the active
+    // constraints (unknowns x_1, y_1, ..., x_N-2, y_N-2 interleaved: bandwidth 4).
+    const std::size_t I = N - 2, n2 = 2 * I, p = 4, w = p + 1;
+    const double wl = 1.0 / h, wc = o.curvature_weight_m2 / (h * h * h), wa = o.fidelity_weight * h;
+    std::vector<double> b0(N, 0), b1(N, 0), b2(N, 0);  // scalar smoothing matrix S
+    for (std::size_t k = 0; k + 1 < N; ++k) { b0[k] += wl; b0[k + 1] += wl; b1[k] -= wl; }
+    for (std::size_t k = 1; k + 1 < N; ++k) {
+      b0[k - 1] += wc; b0[k] += 4 * wc; b0[k + 1] += wc;
+      b1[k - 1] -= 2 * wc; b1[k] -= 2 * wc;
+      b2[k - 1] += wc;
+    }
+    double diag_max = 0;
+    for (double d : b0) diag_max = std::max(diag_max, d);
+    const double wo = 100.0 * diag_max;
+    std::vector<double> a(n2 * w), rhs(n2);
+    std::vector<Plane> planes(2 * N);
+    std::vector<int> plane_count(N, 0);
+    for (std::int32_t it = 0; it < o.iterations; ++it) {
+      std::fill(a.begin(), a.end(), 0.0);
+      for (std::size_t u = 0; u < I; ++u) {
+        const std::size_t i = u + 1;
+        for (std::size_t d = 0; d < 2; ++d) {
+          const std::size_t row = 2 * u + d;
+          a[row * w] = b0[i] + wa;
+          if (u >= 1) a[row * w + 2] = b1[i - 1];
+          if (u >= 2) a[row * w + 4] = b2[i - 2];
+          rhs[row] = wa * anchor[i][d];
+        }
+        for (int k = 0; k < plane_count[i]; ++k) {
+          const Plane& pl = planes[2 * i + k];
+          const double nt = pl.nx * pl.tx + pl.ny * pl.ty;
+          a[(2 * u) * w] += wo * pl.nx * pl.nx;
+          a[(2 * u + 1) * w] += wo * pl.ny * pl.ny;
+          a[(2 * u + 1) * w + 1] += wo * pl.nx * pl.ny;
+          rhs[2 * u] += wo * pl.nx * nt;
+          rhs[2 * u + 1] += wo * pl.ny * nt;
+        }
+      }
+      const double ends[2][2] = {{x[0], x[N - 1]}, {y[0], y[N - 1]}};
+      for (std::size_t d = 0; d < 2; ++d) {
+        rhs[d] -= b1[0] * ends[d][0];
+        if (I >= 2) rhs[2 + d] -= b2[0] * ends[d][0];
+        rhs[2 * (I - 1) + d] -= b1[N - 2] * ends[d][1];
+        if (I >= 2) rhs[2 * (I - 2) + d] -= b2[N - 3] * ends[d][1];
+      }
+      banded_cholesky_solve(a, n2, p, rhs);
+      for (std::size_t u = 0; u < I; ++u) { x[u + 1] = rhs[2 * u]; y[u + 1] = rhs[2 * u + 1]; }
+      // Active constraints at the new solution, for the next solve.
+      for (std::size_t i = 1; i + 1 < N; ++i) {
+        const Near q = near_of(x[i], y[i], sn[i]);
+        sn[i] = q.s;
+        plane_count[i] = constraints_at(x[i], y[i], q, c, field, &planes[2 * i]);
+      }
+    }
+    for (std::size_t i = 1; i + 1 < N; ++i) {
+      const Near q = near_of(x[i], y[i], sn[i]);
+      project(x[i], y[i], q, c, field);
+      sn[i] = near_of(x[i], y[i], q.s).s;
+    }
+  }
+
+  // Optimised samples resampled every spacing_m, each re-projected onto its constraints.
+  Polyline opt;
+  for (std::size_t i = 0; i < N; ++i) {
+    opt.p.push_back({x[i], y[i], near_of(x[i], y[i], sn[i]).z});
+    opt.r.push_back(sn[i]);  // carries the S^O arc length of each sample
+  }
+  opt.finish();
+  const double Lo = opt.length();
+  std::vector<double> ts;
+  for (std::size_t k = 0;; ++k) {
+    const double t = o.spacing_m * static_cast<double>(k);
+    if (t >= Lo - 1e-6 * o.spacing_m) break;
+    ts.push_back(t);
+  }
+  ts.push_back(Lo);
+  const std::size_t M = ts.size();
+  std::vector<std::array<double, 3>> out(M);
+  for (std::size_t k = 0; k < M; ++k) {
+    double s_raw;
+    opt.at(ts[k], out[k], s_raw);
+    Near q = near_of(out[k][0], out[k][1], s_raw);
+    if (k > 0 && k + 1 < M) {
+      project(out[k][0], out[k][1], q, c, field);
+      q = near_of(out[k][0], out[k][1], q.s);
+    }
+    out[k][2] = (k == 0 || k + 1 == M) ? out[k][2] : q.z;
+  }
+  r.positions.resize(3 * M);
+  r.headings.resize(3 * M);
+  r.heading_deg.resize(M);
+  r.surface_height.resize(M);
+  double last_dir[2] = {1, 0};
+  for (std::size_t k = 0; k < M; ++k) {
+    r.positions[3 * k] = static_cast<float>(out[k][0]);
+    r.positions[3 * k + 1] = static_cast<float>(out[k][1]);
+    r.positions[3 * k + 2] = static_cast<float>(out[k][2] + hp);
+    r.surface_height[k] = static_cast<float>(out[k][2]);
+  }
+  // Headings: central differences in plan; a sample with no plan motion keeps the previous one.
+  for (std::size_t k = 0; k < M; ++k) {
+    const std::size_t a = k > 0 ? k - 1 : 0, b = std::min(M - 1, k + 1);
+    double dx = out[b][0] - out[a][0], dy = out[b][1] - out[a][1];
+    const double d = std::hypot(dx, dy);
+    if (d > 1e-9) { last_dir[0] = dx / d; last_dir[1] = dy / d; }
+    else if (k == 0) {  // look ahead for a first direction
+      for (std::size_t q = 1; q < M; ++q) {
+        const double ex = out[q][0] - out[0][0], ey = out[q][1] - out[0][1], e = std::hypot(ex, ey);
+        if (e > 1e-9) { last_dir[0] = ex / e; last_dir[1] = ey / e; break; }
+      }
+    }
+    r.headings[3 * k] = static_cast<float>(last_dir[0]);
+    r.headings[3 * k + 1] = static_cast<float>(last_dir[1]);
+    r.headings[3 * k + 2] = 0;
+    r.heading_deg[k] = static_cast<float>(std::atan2(last_dir[1], last_dir[0]) * 180.0 / kPi);
+  }
+  for (std::size_t k = 1; k < M; ++k) {
+    const double dx = out[k][0] - out[k - 1][0], dy = out[k][1] - out[k - 1][1], dz = out[k][2] - out[k - 1][2];
+    r.length_m += std::sqrt(dx * dx + dy * dy + dz * dz);
+  }
+  // Clearance report: nearest band point within c + 0.5 m of each sample.
+  for (std::size_t k = 0; k < M; ++k) {
+    double s_raw;
+    std::array<double, 3> dummy;
+    opt.at(ts[k], dummy, s_raw);
+    const Near q = near_of(out[k][0], out[k][1], s_raw);
+    double ox, oy;
+    if (!field.nearest(out[k][0], out[k][1], q.z, c + 0.5, ox, oy)) continue;
+    const double d = std::hypot(out[k][0] - ox, out[k][1] - oy);
+    if (d < c - 1e-4) ++r.tight_samples;
+    r.min_clearance_m = std::min(r.min_clearance_m, static_cast<float>(d));
+  }
+  return r;
+}
+
+}  // namespace asiswalk::route
