@@ -19,6 +19,16 @@ struct ConstDoubles {
   double operator[](std::size_t i) const { return data[i]; }
 };
 
+// A read-only view of `count` points, (count, 3) float32 row-major (walk-surface points).
+struct ConstPoints {
+  const float* data = nullptr;
+  std::size_t count = 0;
+  ConstPoints() = default;
+  ConstPoints(const float* d, std::size_t n) : data(d), count(n) {}
+  ConstPoints(const std::vector<float>& v) : data(v.data()), count(v.size() / 3) {}  // NOLINT
+  const float* operator[](std::size_t i) const { return data + 3 * i; }
+};
+
 // Throws ParameterError(name, ...) unless every value is finite.
 void require_finite(ConstDoubles values, const std::string& name);
 void require_finite(double value, const std::string& name);
