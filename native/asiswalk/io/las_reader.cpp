@@ -122,17 +122,21 @@ void read_las(ByteSource& src, PointSink& sink, const ReadScanOptions& options) 
     if (rid == 34735) geokey = units_from_geokeys(data, len);
     else if (rid == 2112) wkt = units_from_wkt(std::string(data, strnlen(data, len)));
   };
+  if (point_offset > src.size())
+    format_error(src.name(), 96, -1,
+                 "truncated: point data offset " + std::to_string(point_offset) +
+                     " is beyond the end of the file (" + std::to_string(src.size()) + " bytes)");
   src.seek(header_size);
   for (std::uint32_t v = 0; v < nvlr; ++v) {
-    if (src.offset() + 54 > point_offset) src.fail("VLR " + std::to_string(v) + " runs into the point data");
-    src.fill(54);
+    if (src.offset() + 54 > point_offset || src.fill(54) < 54)
+      src.fail("VLR " + std::to_string(v) + " runs into the point data");
     char user[17] = {};
     std::memcpy(user, src.data() + 2, 16);
     unsigned rid = le<std::uint16_t>(src.data() + 18);
     std::size_t len = le<std::uint16_t>(src.data() + 20);
     src.consume(54);
-    if (src.offset() + len > point_offset) src.fail("VLR " + std::to_string(v) + " runs into the point data");
-    src.fill(len);
+    if (src.offset() + len > point_offset || src.fill(len) < len)
+      src.fail("VLR " + std::to_string(v) + " runs into the point data");
     look(user, rid, src.data(), len);
     src.consume(len);
   }
@@ -153,10 +157,8 @@ void read_las(ByteSource& src, PointSink& sink, const ReadScanOptions& options) 
       std::uint64_t len = le<std::uint64_t>(src.data() + 20);
       src.consume(60);
       if (len > src.remaining()) break;
-      if (len <= (16u << 20)) {
-        src.fill(static_cast<std::size_t>(len));
+      if (len <= (16u << 20) && src.fill(static_cast<std::size_t>(len)) == len)
         look(user, rid, src.data(), static_cast<std::size_t>(len));
-      }
       src.seek(src.offset() + len);
     }
   }

@@ -354,6 +354,11 @@ TEST_CASE("Bad input: each case names the file, where, and the problem") {
     CHECK(p.problem().find("mismatch") != std::string::npos);
     auto l = format_error_of(test::make_las(2, 0, {{1, 2, 3, 0, 0, 0, 0, 0}}).substr(0, 240), "c.las");
     CHECK(l.problem().find("header says 1 points") != std::string::npos);
+    // Found by fuzz_las: a point-data offset beyond the end of the file.
+    std::string far = test::make_las(2, 0, {{1, 2, 3, 0, 0, 0, 0, 0}}, 9002);
+    std::uint32_t beyond = 1u << 30;
+    std::memcpy(&far[96], &beyond, 4);
+    CHECK(format_error_of(far, "o.las").problem().find("beyond the end") != std::string::npos);
     auto t = format_error_of("3\n1 2 3\n", "c.pts");
     CHECK(t.problem().find("PTS count") != std::string::npos);
   }
