@@ -1,5 +1,6 @@
 """File > Import > Laser Scan: the thin operator over ``asiswalk.core.read_scan``."""
 import os
+import traceback
 
 import bpy
 from bpy.props import BoolProperty, CollectionProperty, EnumProperty, FloatProperty, StringProperty
@@ -107,6 +108,11 @@ class ASISWALK_OT_import_scan(bpy.types.Operator, ImportHelper):
                                             resolve_origin(self.origin, context.scene))
         except AsiswalkError as exc:
             self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        except Exception as exc:  # noqa: BLE001 - a bug: one line here, the trace in the console
+            traceback.print_exc()
+            self.report({"ERROR"}, "Import Scan failed unexpectedly (%s: %s); the system "
+                        "console has the details" % (type(exc).__name__, exc))
             return {"CANCELLED"}
         collection = context.collection or context.scene.collection
         name = os.path.splitext(os.path.basename(paths[0]))[0] or "Scan"
