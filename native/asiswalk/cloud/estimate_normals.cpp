@@ -1,0 +1,113 @@
+#include "asiswalk/cloud/estimate_normals.hpp"
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "asiswalk/cloud/kd_tree.hpp"
+#include "asiswalk/cloud/parallel_for.hpp"
+#include "asiswalk/error.hpp"
+
+namespace asiswalk::cloud {
+
+NormalEstimationResult estimate_normals(const float* points, std::size_t n,
+                                        const NormalEstimationOptions& o,
+                                        const float* viewpoints, std::size_t viewpoint_count,
+                                        const std::int32_t* point_viewpoint,
+                                        Progress* progress) {
+  if (o.k < 3 || o.k > 256) throw ParameterError("options.k", "must be in [3, 256]");
+  if (!(o.radius >= 0) || !std::isfinite(o.radius))
+    throw ParameterError("options.radius", "must be >= 0 metres (0 = no limit)");
+  if (n > 0 && !points) throw ParameterError("points", "null data");
+  if (point_viewpoint && viewpoint_count == 0)
+    throw ParameterError("point_viewpoint", "given without viewpoints");
+  for (std::size_t i = 0; i < n * 3; ++i)
+    if (!std::isfinite(points[i]))
+      throw ParameterError("points", "row " + std::to_string(i / 3) + " is not finite");
+  for (std::size_t i = 0; i < viewpoint_count * 3; ++i)
+    if (!std::isfinite(viewpoints[i]))
+      throw ParameterError("viewpoints", "row " + std::to_string(i / 3) + " is not finite");
+  if (point_viewpoint)
+    for (std::size_t i = 0; i < n; ++i)
+      if (point_viewpoint[i] < -1 || point_viewpoint[i] >= std::int64_t(viewpoint_count))
+        throw ParameterError("point_viewpoint", "row " + std::to_string(i) + " is " +
+                                                    std::to_string(point_viewpoint[i]) +
+                                                    ", not in [-1, V)");
+  NormalEstimationResult res;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  res.normals.assign(n * 3, nan);
+  res.curvature.assign(n, nan);
+  if (n == 0) return res;
+
+  report(progress, 0.0, "normals");
+  KdTree<3> tree(points, n);
+  report(progress, 0.1, "normals");
+  const std::size_t k = static_cast<std::size_t>(o.k);
+  const float radius = static_cast<float>(o.radius);
+  std::vector<std::size_t> degenerate_per_chunk((n + 4095) / 4096, 0);
+
+  parallel_for(
+      n, 4096, o.threads,
+      [&](std::size_t b, std::size_t e) {
+        std::vector<std::uint32_t> idx(k);
+        std::vector<float> dist(k);
+        std::size_t bad = 0;
+        for (std::size_t i = b; i < e; ++i) {
+          const float* p = points + 3 * i;
+          std::size_t m = tree.knn(p, k, idx.data(), dist.data(), radius);
+          if (m < 3) { ++bad; continue; }
+          // Covariance about the neighbourhood mean, in double (metres relative to p, so
+          // georeferenced coordinates keep their precision).
+          Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+          for (std::size_t j = 0; j < m; ++j) {
+            const float* q = points + 3 * idx[j];
+            mean += Eigen::Vector3d(q[0] - p[0], q[1] - p[1], q[2] - p[2]);
+          }
+          mean /= double(m);
+          Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+          for (std::size_t j = 0; j < m; ++j) {
+            const float* q = points + 3 * idx[j];
+            Eigen::Vector3d d(q[0] - p[0], q[1] - p[1], q[2] - p[2]);
+            d -= mean;
+            cov.noalias() += d * d.transpose();
+          }
+          cov /= double(m);
+          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+          const Eigen::Vector3d lam = es.eigenvalues();  // ascending
+          const double sum = lam.sum();
+          if (!(sum > 1e-14) || lam(1) <= 1e-6 * sum) { ++bad; continue; }  // coincident / collinear
+          Eigen::Vector3d nv = es.eigenvectors().col(0).normalized();
+          // Orientation.
+          const float* vp = nullptr;
+          if (viewpoint_count) {
+            std::int32_t s = point_viewpoint ? point_viewpoint[i] : -1;
+            if (s < 0) {  // nearest viewpoint
+              double best = std::numeric_limits<double>::infinity();
+              for (std::size_t v = 0; v < viewpoint_count; ++v) {
+                double dx = viewpoints[3 * v] - p[0], dy = viewpoints[3 * v + 1] - p[1],
+                       dz = viewpoints[3 * v + 2] - p[2];
+                double d2 = dx * dx + dy * dy + dz * dz;
+                if (d2 < best) best = d2, s = static_cast<std::int32_t>(v);
+              }
+            }
+            vp = viewpoints + 3 * s;
+          }
+          if (vp) {
+            Eigen::Vector3d to(vp[0] - p[0], vp[1] - p[1], vp[2] - p[2]);
+            if (nv.dot(to) < 0) nv = -nv;
+          } else if (nv.z() < 0) {
+            nv = -nv;
+          }
+          for (int c = 0; c < 3; ++c) res.normals[3 * i + c] = static_cast<float>(nv(c));
+          res.curvature[i] = static_cast<float>(std::max(0.0, lam(0)) / sum);
+        }
+        degenerate_per_chunk[b / 4096] += bad;
+      },
+      progress, "normals", 0.1, 1.0);
+  for (auto d : degenerate_per_chunk) res.degenerate += d;
+  return res;
+}
+
+}  // namespace asiswalk::cloud
