@@ -30,12 +30,15 @@ struct Rig {
 };
 
 const Rig kRigs[] = {
-    {"cmu",
-     {"Hips", "LeftUpLeg", "LeftLeg", "LeftFoot", "LeftToeBase", "LeftToeBase_end",
-      "RightUpLeg", "RightLeg", "RightFoot", "RightToeBase", "RightToeBase_end",
-      "LowerBack", "Spine1", "Neck", "Head_end|Head",
-      "LeftArm", "LeftForeArm", "LeftHand", "LeftHandIndex1|LeftFingerBase",
-      "RightArm", "RightForeArm", "RightHand", "RightHandIndex1|RightFingerBase"}},
+    {"cmu",  // cgspeed names, then the older ASF-derived ones (LeftHip, LeftKnee, ...)
+     {"Hips", "LeftUpLeg|LeftHip", "LeftLeg|LeftKnee", "LeftFoot|LeftAnkle", "LeftToeBase|LeftToe",
+      "LeftToeBase_end|LeftToe_end",
+      "RightUpLeg|RightHip", "RightLeg|RightKnee", "RightFoot|RightAnkle", "RightToeBase|RightToe",
+      "RightToeBase_end|RightToe_end",
+      "LowerBack|lowerback", "Spine1|Chest2|Chest", "lowerneck|Neck", "Head_end|Head",
+      "LeftArm|LeftShoulder", "LeftForeArm|LeftElbow", "LeftHand|LeftWrist", "LeftHandIndex1|LeftFingerBase|LFingers|lhand",
+      "RightArm|RightShoulder", "RightForeArm|RightElbow", "RightHand|RightWrist",
+      "RightHandIndex1|RightFingerBase|RFingers|rhand"}},
     {"bandai_namco",
      {"Hips", "UpperLeg_L", "LowerLeg_L", "Foot_L", "Toes_L", "",
       "UpperLeg_R", "LowerLeg_R", "Foot_R", "Toes_R", "",
@@ -57,8 +60,8 @@ const Rig kRigs[] = {
       "DEF-upper_arm.L|upper_arm.L", "DEF-forearm.L|forearm.L", "DEF-hand.L|hand.L", "DEF-hand.L_end|hand.L_end",
       "DEF-upper_arm.R|upper_arm.R", "DEF-forearm.R|forearm.R", "DEF-hand.R|hand.R", "DEF-hand.R_end|hand.R_end"}},
     {"cc_base",
-     {"CC_Base_Hip", "CC_Base_L_Thigh", "CC_Base_L_Calf", "CC_Base_L_Foot", "CC_Base_L_ToeBase", "CC_Base_L_MidToe1",
-      "CC_Base_R_Thigh", "CC_Base_R_Calf", "CC_Base_R_Foot", "CC_Base_R_ToeBase", "CC_Base_R_MidToe1",
+     {"CC_Base_Hip", "CC_Base_L_Thigh", "CC_Base_L_Calf", "CC_Base_L_Foot", "CC_Base_L_ToeBase", "",
+      "CC_Base_R_Thigh", "CC_Base_R_Calf", "CC_Base_R_Foot", "CC_Base_R_ToeBase", "",
       "CC_Base_Waist", "CC_Base_Spine02", "CC_Base_NeckTwist01", "CC_Base_Head_end|CC_Base_Head",
       "CC_Base_L_Upperarm", "CC_Base_L_Forearm", "CC_Base_L_Hand", "CC_Base_L_Mid1",
       "CC_Base_R_Upperarm", "CC_Base_R_Forearm", "CC_Base_R_Hand", "CC_Base_R_Mid1"}},
