@@ -131,9 +131,9 @@ def run(argv):
     started = time.perf_counter()
     reported = [-1]
 
-    def progress(fraction, stage):
+    def progress(fraction, stage):  # every 10 %, once a read takes more than a second
         tenth = int(fraction * 10)
-        if tenth > reported[0]:
+        if tenth > reported[0] and time.perf_counter() - started > 1.0:
             reported[0] = tenth
             print("asiswalk: %s %3d%%" % (stage, tenth * 10), flush=True)
         return True

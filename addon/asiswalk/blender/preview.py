@@ -112,7 +112,7 @@ def render_preview(scene, scan_object, filepath, resolution=(960, 540), max_poin
     matrix = np.array(scan_object.matrix_world, dtype=np.float64)
     world = positions[pick] @ matrix[:3, :3].T.astype(np.float32) + matrix[:3, 3].astype(np.float32)
     color = mesh.attributes.get("color")
-    if color is not None and color.data_type == "BYTE_COLOR":
+    if color is not None and color.data_type in ("BYTE_COLOR", "FLOAT_COLOR"):
         rgba = np.empty(n * 4, dtype=np.float32)
         color.data.foreach_get("color_srgb", rgba)
         colors = rgba.reshape(n, 4)[pick, :3]

@@ -9,8 +9,11 @@ coordinates, so a point's georeferenced position is
 
 (``vertex.co`` alone when the object was not moved). Point attributes:
 ``scan_normal`` (FLOAT_VECTOR; Blender's own ``normal`` name is reserved),
-``intensity`` (FLOAT), ``color`` (BYTE_COLOR, the file's 8-bit sRGB values
-exactly), ``classification`` (INT), each present only when the scan has it.
+``intensity`` (FLOAT), ``color`` (FLOAT_COLOR, scene linear as Blender wants; its
+``color_srgb`` gives the file's 8-bit sRGB values back exactly: x 255, rounded),
+``classification`` (INT), each present only when the scan has it. FLOAT_COLOR
+rather than BYTE_COLOR: writing bytes goes through a per-element conversion in
+Blender that costs more than the whole rest of a 10 M-point import.
 
 A vertex-only mesh shows nothing in Object Mode, so ``add_point_display`` puts
 a Geometry Nodes "Mesh to Points" modifier on it (spheres in the viewport and
@@ -28,6 +31,12 @@ DROPPED_PROPERTY = "asiswalk_dropped_nonfinite"
 NORMAL_ATTRIBUTE = "scan_normal"
 COLOR_ATTRIBUTE = "color"
 POINTS_MODIFIER = "asiswalk points"
+
+# sRGB byte -> scene-linear float (IEC 61966-2-1), the conversion Blender inverts exactly.
+_srgb = np.arange(256, dtype=np.float64) / 255.0
+_SRGB_TO_LINEAR = np.where(_srgb <= 0.04045, _srgb / 12.92,
+                           ((_srgb + 0.055) / 1.055) ** 2.4).astype(np.float32)
+del _srgb
 
 
 def _set_positions(mesh, positions):
@@ -57,12 +66,10 @@ def fill_point_mesh(mesh, cloud):
         _add_attribute(mesh, "intensity", "FLOAT", "value",
                        np.ascontiguousarray(cloud.intensity, dtype=np.float32))
     if cloud.colors is not None:
-        # BYTE_COLOR stores sRGB bytes; "color_srgb" takes them as b/255 without a
-        # linear round trip, so the file's values come back exactly.
         rgba = np.empty((n, 4), dtype=np.float32)
-        np.multiply(cloud.colors, np.float32(1.0 / 255.0), out=rgba[:, :3], casting="unsafe")
         rgba[:, 3] = 1.0
-        _add_attribute(mesh, COLOR_ATTRIBUTE, "BYTE_COLOR", "color_srgb", rgba)
+        rgba[:, :3] = _SRGB_TO_LINEAR[cloud.colors]
+        _add_attribute(mesh, COLOR_ATTRIBUTE, "FLOAT_COLOR", "color", rgba)
         colors = mesh.color_attributes
         colors.active_color = colors[COLOR_ATTRIBUTE]
         colors.render_color_index = colors.active_color_index

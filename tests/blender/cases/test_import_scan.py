@@ -47,7 +47,7 @@ def test_import_one_ply_keeps_positions_and_attributes(tmp_path):
     np.testing.assert_allclose(_attribute(obj, "scan_normal", "vector", 3), normals, atol=0)
     srgb = _attribute(obj, "color", "color_srgb", 4)
     np.testing.assert_array_equal(np.rint(srgb[:, :3] * 255).astype(np.uint8), colors)
-    assert mesh.attributes["color"].data_type == "BYTE_COLOR"
+    assert mesh.attributes["color"].data_type == "FLOAT_COLOR"
     assert mesh.attributes["color"].domain == "POINT"
     assert mesh.color_attributes.active_color.name == "color"
     assert "classification" not in mesh.attributes       # a PLY without it

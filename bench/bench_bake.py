@@ -1,0 +1,142 @@
+"""Baking a walk into keyframes: asiswalk's BakeAction (bulk) vs keyframe_insert per frame.
+
+    blender -b --factory-startup -P bench/bench_bake.py -- --frames 10000
+
+An armature of 14 bones with 41 animated channels (the pelvis: location and
+rotation, 6; eleven 3-DOF joints, 33; two 1-DOF knees, 2), the same smooth joint
+curves baked twice in this one Blender process: (1) ``BakeAction.write`` per
+channel (``keyframe_points.add`` + ``foreach_set``); (2) the usual add-on way,
+for each frame set the pose and call ``pose_bone.keyframe_insert`` per animated
+property. Both results are scrubbed at a few frames and compared.
+"""
+import argparse
+import os
+import sys
+import time
+
+import numpy as np
+
+import bpy
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+THREE_DOF = ["spine", "chest", "neck", "head", "shoulder.L", "shoulder.R", "elbow.L",
+             "elbow.R", "hip.L", "hip.R", "ankle.L"]
+ONE_DOF = ["knee.L", "knee.R"]
+
+
+def make_rig():
+    arm = bpy.data.armatures.new("rig")
+    rig = bpy.data.objects.new("rig", arm)
+    bpy.context.scene.collection.objects.link(rig)
+    bpy.context.view_layer.objects.active = rig
+    bpy.ops.object.mode_set(mode="EDIT")
+    for i, name in enumerate(["pelvis"] + THREE_DOF + ONE_DOF):
+        bone = arm.edit_bones.new(name)
+        bone.head, bone.tail = (0.1 * i, 0.0, 1.0), (0.1 * i, 0.0, 1.1)
+    bpy.ops.object.mode_set(mode="OBJECT")
+    for pb in rig.pose.bones:
+        pb.rotation_mode = "XYZ"
+    return rig
+
+
+def channels(n):
+    """(data_path, group, values (n, k)) for the 41 channels: smooth, distinct curves."""
+    f = np.arange(n, dtype=np.float64)
+    out = []
+    k = 0
+
+    def wave(width):
+        nonlocal k
+        cols = [0.3 * np.sin(f * (0.02 + 0.001 * (k + c)) + k + c) for c in range(width)]
+        k += width
+        return np.stack(cols, axis=1)
+
+    out.append(('pose.bones["pelvis"].location', "pelvis", wave(3)))
+    out.append(('pose.bones["pelvis"].rotation_euler', "pelvis", wave(3)))
+    for name in THREE_DOF:
+        out.append(('pose.bones["%s"].rotation_euler' % name, name, wave(3)))
+    for name in ONE_DOF:
+        out.append(('pose.bones["%s"].rotation_euler' % name, name, wave(1)))
+    assert sum(v.shape[1] for _, _, v in out) == 41
+    return out
+
+
+def bake_bulk(rig, frames, data):
+    from asiswalk.blender.action_compat import BakeAction
+    bake = BakeAction(rig, "bench_bulk")
+    for path, group, values in data:
+        bake.write(path, frames, values, group=group)
+    return bake.action
+
+
+def bake_keyframe_insert(rig, frames, data):
+    rig.animation_data_clear()
+    bones = rig.pose.bones
+    props = []
+    for path, group, values in data:
+        bone_name = path.split('"')[1]
+        prop = path.rsplit(".", 1)[1]
+        props.append((bones[bone_name], prop, group, values))
+    for i, frame in enumerate(frames):
+        for pb, prop, group, values in props:
+            vec = getattr(pb, prop)
+            if values.shape[1] == 1:
+                vec[0] = values[i, 0]
+                pb.keyframe_insert(prop, index=0, frame=frame, group=group)
+            else:
+                vec[0], vec[1], vec[2] = values[i]
+                pb.keyframe_insert(prop, frame=frame, group=group)
+    return rig.animation_data.action
+
+
+def sample(rig, action, frames_to_check):
+    anim = rig.animation_data
+    anim.action = action
+    if "action_slot" in anim.bl_rna.properties and len(action.slots):
+        anim.action_slot = action.slots[0]
+    out = []
+    for f in frames_to_check:
+        bpy.context.scene.frame_set(int(f))
+        out.append([c for pb in rig.pose.bones for c in tuple(pb.location) +
+                    tuple(pb.rotation_euler)])
+    return np.array(out)
+
+
+def main():
+    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+    parser = argparse.ArgumentParser(prog="bench_bake.py")
+    parser.add_argument("--frames", type=int, default=10_000)
+    args = parser.parse_args(argv)
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    try:
+        import asiswalk  # noqa: F401
+    except ImportError:
+        sys.path.insert(0, os.path.join(ROOT, "addon"))
+    rig = make_rig()
+    frames = np.arange(1, args.frames + 1, dtype=np.float64)
+    data = channels(args.frames)
+    print("Blender %s; %d frames x 41 channels = %d keys"
+          % (bpy.app.version_string, args.frames, 41 * args.frames), flush=True)
+
+    start = time.perf_counter()
+    bulk = bake_bulk(rig, frames, data)
+    bulk_s = time.perf_counter() - start
+    print("asiswalk BakeAction (keyframe_points.add + foreach_set): %.3f s (%.1f M keys/s)"
+          % (bulk_s, 41 * args.frames / bulk_s / 1e6), flush=True)
+
+    start = time.perf_counter()
+    inserted = bake_keyframe_insert(rig, frames, data)
+    insert_s = time.perf_counter() - start
+    print("keyframe_insert per frame and property: %.2f s (%.3f M keys/s)"
+          % (insert_s, 41 * args.frames / insert_s / 1e6), flush=True)
+    print("BakeAction is %.0fx faster" % (insert_s / bulk_s))
+
+    check = np.linspace(1, args.frames, 7).round()
+    difference = np.abs(sample(rig, bulk, check) - sample(rig, inserted, check)).max()
+    print("same pose at %d sampled frames: max difference %.2e" % (len(check), difference))
+    sys.stdout.flush()
+    os._exit(0 if difference < 1e-5 else 1)
+
+
+main()
