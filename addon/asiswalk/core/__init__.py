@@ -2,6 +2,10 @@
 from .errors import (AsiswalkError, CancelledError, FormatError, InputFileError,
                      ModelFormatError, MotionFormatError, ParameterError, ScanFormatError)
 from .scan import PointCloud, read_scan
+from .motion import Motion, read_bvh, write_bvh  # BVH motion capture, Z up metres
+from .body import Body, dof_table  # the 41-DOF DHM (method §4, Fig. 4)
+from .retarget import DhmMotion, retarget
+from .gait_analysis import GaitAnalysis, analyse_gait  # method §4.3.2-4.3.4 reference step
 from .cloud_ops import estimate_normals, voxel_downsample  # method §3.1
 from .walk_surface import WalkSurfaceOptions, extract_walk_surfaces  # method §3.2
 from .scanner_sim import ScanOptions, simulate_scan  # simulated scans (tests, demos)
@@ -10,6 +14,8 @@ __all__ = [
     "AsiswalkError", "CancelledError", "FormatError", "InputFileError", "ModelFormatError",
     "MotionFormatError", "ParameterError", "ScanFormatError",
     "PointCloud", "read_scan",
+    "Motion", "read_bvh", "write_bvh", "Body", "dof_table", "DhmMotion", "retarget",
+    "GaitAnalysis", "analyse_gait",
     "voxel_downsample", "estimate_normals", "WalkSurfaceOptions", "extract_walk_surfaces",
     "ScanOptions", "simulate_scan",
 ]
