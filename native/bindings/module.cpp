@@ -10,6 +10,7 @@ PYBIND11_MODULE(_native, m) {
   b::bind_route(m);
   b::bind_body(m);
   b::bind_gait(m);
+  b::bind_synth(m);
   b::bind_cloud(m);
   b::bind_sim(m);
 }

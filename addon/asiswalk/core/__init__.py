@@ -2,6 +2,7 @@
 from .errors import (AsiswalkError, CancelledError, FormatError, InputFileError,
                      ModelFormatError, MotionFormatError, ParameterError, ScanFormatError)
 from .scan import PointCloud, read_scan
+from . import gait_synthesis_steps  # method §4.3 blocks A7-A12 (numpy over the native core)
 from .motion import Motion, read_bvh, write_bvh  # BVH motion capture, Z up metres
 from .body import Body, dof_table  # the 41-DOF DHM (method §4, Fig. 4)
 from .retarget import DhmMotion, retarget
@@ -14,6 +15,7 @@ __all__ = [
     "AsiswalkError", "CancelledError", "FormatError", "InputFileError", "ModelFormatError",
     "MotionFormatError", "ParameterError", "ScanFormatError",
     "PointCloud", "read_scan",
+    "gait_synthesis_steps",
     "Motion", "read_bvh", "write_bvh", "Body", "dof_table", "DhmMotion", "retarget",
     "GaitAnalysis", "analyse_gait",
     "voxel_downsample", "estimate_normals", "WalkSurfaceOptions", "extract_walk_surfaces",

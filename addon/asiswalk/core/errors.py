@@ -59,7 +59,25 @@ class CancelledError(AsiswalkError):
     """A job stopped because its progress callback asked it to."""
 
 
+class RouteError(AsiswalkError):
+    """No route between start and goal (method §4.2). ``reason`` is one of
+    ``start_off_surface``/``goal_off_surface`` (more than ~1 m from every walk-surface node),
+    ``start_in_obstacle``/``goal_in_obstacle`` (inside a wall or obstacle),
+    ``start_excluded``/``goal_excluded`` (only near nodes the constraints exclude) and
+    ``disconnected``; for the last, ``start_component``/``goal_component`` are dicts
+    (id, node_count, bbox_min, bbox_max, centroid) and ``separated_by_constraints`` says
+    whether only the constraints (step-free, slope, width, step height) separate them."""
+
+    def __init__(self, message: str, reason: str | None = None, start_component=None,
+                 goal_component=None, separated_by_constraints: bool = False):
+        super().__init__(message)
+        self.reason = reason
+        self.start_component = start_component
+        self.goal_component = goal_component
+        self.separated_by_constraints = separated_by_constraints
+
+
 # Handed to the native module so C++ errors arrive as these classes.
 NATIVE_ERROR_CLASSES = {cls.__name__: cls for cls in (
     AsiswalkError, ParameterError, InputFileError, FormatError, ScanFormatError,
-    MotionFormatError, ModelFormatError, CancelledError)}
+    MotionFormatError, ModelFormatError, CancelledError, RouteError)}

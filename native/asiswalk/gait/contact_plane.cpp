@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "asiswalk/error.hpp"
 
@@ -16,29 +17,30 @@ ContactPlane fit_contact_plane(ConstPoints w, const Eigen::Vector3d& q,
   if (!(o.height_band > 0.0) || !std::isfinite(o.height_band))
     throw ParameterError("height_band", "must be a finite distance > 0");
   if (w.count > 0 && w.data == nullptr) throw ParameterError("walk_surface", "has no data");
+  // One scan of W collects the neighbours; the fit then reads only those.
   const double r2 = o.radius * o.radius;
-  auto inside = [&](const float* p) {
-    const double dx = p[0] - q.x(), dy = p[1] - q.y(), dz = p[2] - q.z();
-    return dx * dx + dy * dy <= r2 && std::abs(dz) <= o.height_band;
-  };
-  ContactPlane plane;
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  std::size_t n = 0;
-  for (std::size_t i = 0; i < w.count; ++i) {
-    const float* p = w[i];
-    if (!inside(p)) continue;
-    sum += Eigen::Vector3d(p[0], p[1], p[2]);
-    ++n;
+  std::vector<std::size_t> near;
+  {  // float inclusion test (the points are float32): the scan is the block's cost
+    const float qx = float(q.x()), qy = float(q.y()), qz = float(q.z());
+    const float fr2 = float(r2), band = float(o.height_band);
+    for (std::size_t i = 0; i < w.count; ++i) {
+      const float* p = w[i];
+      const float dx = p[0] - qx, dy = p[1] - qy, dz = p[2] - qz;
+      if (dx * dx + dy * dy <= fr2 && std::abs(dz) <= band) near.push_back(i);
+    }
   }
+  ContactPlane plane;
+  const std::size_t n = near.size();
   plane.point_count = n;
   if (n < std::max<std::size_t>(o.min_points, 3)) return plane;
-  const Eigen::Vector3d c = sum / static_cast<double>(n);
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (std::size_t i : near) c += Eigen::Vector3d(w[i][0], w[i][1], w[i][2]);
+  c /= static_cast<double>(n);
   // Normal equations of z - cz = a (x - cx) + b (y - cy) (the centred constant is 0).
   Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
   Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
-  for (std::size_t i = 0; i < w.count; ++i) {
+  for (std::size_t i : near) {
     const float* p = w[i];
-    if (!inside(p)) continue;
     const double dx = p[0] - c.x(), dy = p[1] - c.y(), dz = p[2] - c.z();
     A(0, 0) += dx * dx; A(0, 1) += dx * dy; A(1, 1) += dy * dy;
     rhs(0) += dx * dz; rhs(1) += dy * dz;
@@ -48,9 +50,8 @@ ContactPlane fit_contact_plane(ConstPoints w, const Eigen::Vector3d& q,
   if (!(scale > 0.0) || std::abs(det) <= 1e-12 * scale * scale) return plane;  // collinear
   const Eigen::Vector2d ab = A.inverse() * rhs;
   double ss = 0.0;
-  for (std::size_t i = 0; i < w.count; ++i) {
+  for (std::size_t i : near) {
     const float* p = w[i];
-    if (!inside(p)) continue;
     const double e = (p[2] - c.z()) - ab(0) * (p[0] - c.x()) - ab(1) * (p[1] - c.y());
     ss += e * e;
   }

@@ -162,11 +162,12 @@ struct Plane {
 
 // Constraints of a sample at (x, y) with nearest S^O point q: the tube (within r(q) - c of
 // S^O) and the nearest obstacle point (at least c away, pushed toward S^O's side).
-int constraints_at(double x, double y, const Near& q, double c, const ObstacleField& field, Plane out[2]) {
+int constraints_at(double x, double y, const Near& q, double c, const ObstacleField& field, Plane out[2],
+                   bool tube = true) {
   int count = 0;
   const double delta = std::max(0.0, q.r - c);
   const double dx = x - q.x, dy = y - q.y, d = std::hypot(dx, dy);
-  if (d > delta + 1e-9) {
+  if (tube && d > delta + 1e-9) {
     out[count++] = Plane{dx / d, dy / d, q.x + delta * dx / d, q.y + delta * dy / d};
   }
   double ox, oy;
@@ -181,10 +182,12 @@ int constraints_at(double x, double y, const Near& q, double c, const ObstacleFi
 }
 
 // Moves (x, y) onto the feasible side of its constraints (a few alternating rounds).
-void project(double& x, double& y, const Near& q, double c, const ObstacleField& field) {
+// tube = false: the obstacle clearance only (the tube is a guide for the optimisation,
+// the clearance is the guarantee).
+void project(double& x, double& y, const Near& q, double c, const ObstacleField& field, bool tube = true) {
   for (int round = 0; round < 6; ++round) {
     Plane planes[2];
-    const int n = constraints_at(x, y, q, c, field, planes);
+    const int n = constraints_at(x, y, q, c, field, planes, tube);
     if (n == 0) return;
     for (int k = 0; k < n; ++k) {
       const Plane& pl = planes[k];
@@ -315,33 +318,42 @@ TrajectoryResult walking_trajectory(const env::NavGraph& g, const std::int32_t* 
     }
   }
 
-  // Optimised samples resampled every spacing_m, each re-projected onto its constraints.
-  Polyline opt;
+  // Optimised samples resampled every spacing_m and re-projected onto the obstacle
+  // clearance; twice, so that the projection's small moves do not upset the spacing.
+  Polyline line;
   for (std::size_t i = 0; i < N; ++i) {
-    opt.p.push_back({x[i], y[i], near_of(x[i], y[i], sn[i]).z});
-    opt.r.push_back(sn[i]);  // carries the S^O arc length of each sample
+    line.p.push_back({x[i], y[i], near_of(x[i], y[i], sn[i]).z});
+    line.r.push_back(sn[i]);  // carries the S^O arc length of each sample
   }
-  opt.finish();
-  const double Lo = opt.length();
-  std::vector<double> ts;
-  for (std::size_t k = 0;; ++k) {
-    const double t = o.spacing_m * static_cast<double>(k);
-    if (t >= Lo - 1e-6 * o.spacing_m) break;
-    ts.push_back(t);
-  }
-  ts.push_back(Lo);
-  const std::size_t M = ts.size();
-  std::vector<std::array<double, 3>> out(M);
-  for (std::size_t k = 0; k < M; ++k) {
-    double s_raw;
-    opt.at(ts[k], out[k], s_raw);
-    Near q = near_of(out[k][0], out[k][1], s_raw);
-    if (k > 0 && k + 1 < M) {
-      project(out[k][0], out[k][1], q, c, field);
-      q = near_of(out[k][0], out[k][1], q.s);
+  line.finish();
+  std::vector<std::array<double, 3>> out;
+  std::vector<double> out_s;
+  for (int pass = 0; pass < 2; ++pass) {
+    const double Lo = line.length();
+    std::vector<double> ts;
+    for (std::size_t k = 0;; ++k) {
+      const double t = o.spacing_m * static_cast<double>(k);
+      if (t >= Lo - 1e-3 * o.spacing_m) break;
+      ts.push_back(t);
     }
-    out[k][2] = (k == 0 || k + 1 == M) ? out[k][2] : q.z;
+    ts.push_back(Lo);
+    out.assign(ts.size(), {0, 0, 0});
+    out_s.assign(ts.size(), 0);
+    for (std::size_t k = 0; k < ts.size(); ++k) {
+      line.at(ts[k], out[k], out_s[k]);
+      Near q = near_of(out[k][0], out[k][1], out_s[k]);
+      if (k > 0 && k + 1 < ts.size()) {
+        project(out[k][0], out[k][1], q, c, field, false);
+        q = near_of(out[k][0], out[k][1], q.s);
+        out[k][2] = q.z;
+      }
+      out_s[k] = q.s;
+    }
+    line = Polyline();
+    for (std::size_t k = 0; k < out.size(); ++k) { line.p.push_back(out[k]); line.r.push_back(out_s[k]); }
+    line.finish();
   }
+  const std::size_t M = out.size();
   r.positions.resize(3 * M);
   r.headings.resize(3 * M);
   r.heading_deg.resize(M);
@@ -376,10 +388,7 @@ TrajectoryResult walking_trajectory(const env::NavGraph& g, const std::int32_t* 
   }
   // Clearance report: nearest band point within c + 0.5 m of each sample.
   for (std::size_t k = 0; k < M; ++k) {
-    double s_raw;
-    std::array<double, 3> dummy;
-    opt.at(ts[k], dummy, s_raw);
-    const Near q = near_of(out[k][0], out[k][1], s_raw);
+    const Near q = near_of(out[k][0], out[k][1], out_s[k]);
     double ox, oy;
     if (!field.nearest(out[k][0], out[k][1], q.z, c + 0.5, ox, oy)) continue;
     const double d = std::hypot(out[k][0] - ox, out[k][1] - oy);

@@ -115,18 +115,22 @@ TEST_CASE("L corridor with a bin: clearance kept, smoother than the raw S^O, fix
   CHECK(again.positions == t.positions);
 }
 
-TEST_CASE("without obstacle points the corner is cut no more than the node discs allow") {
+TEST_CASE("without obstacle points the corner is cut no more than the corridor allows") {
   auto c = test::l_corridor(6.0f, 6.0f, 1.6f);
   const auto path = shortest(c.graph, c.start, c.goal);
   TrajectoryOptions o;
   const auto t = walking_trajectory(c.graph, path.data(), path.size(), nullptr, 0, o);
-  // Each sample stays within r - c = 0.8 - 0.35 = 0.45 m of the medial line.
+  // Node radius 0.8 m, clearance c = 0.35 m: within 0.45 m of a leg's medial line, or in the
+  // rounded inner corner at least c from the wall corner (5.2, 0.8).
+  double cut = 0;
   for (std::size_t k = 0; k < t.positions.size() / 3; ++k) {
     const double x = t.positions[3 * k], y = t.positions[3 * k + 1];
-    const double to_medial = std::min(std::hypot(std::max(0.0, x - 6.0), y), std::hypot(x - 6.0, std::max(0.0, -y)));
-    CHECK(std::min(std::fabs(y), std::fabs(x - 6.0)) <= 0.45 + 0.02);
-    (void)to_medial;
+    const bool in_leg = std::fabs(y) <= 0.45 + 1e-3 || std::fabs(x - 6.0) <= 0.45 + 1e-3;
+    const bool in_corner = x >= 5.2 && y <= 0.8 && std::hypot(x - 5.2, y - 0.8) >= 0.35 - 1e-3;
+    CHECK((in_leg || in_corner));
+    cut = std::max(cut, std::min(std::fabs(y), std::fabs(x - 6.0)));
   }
+  CHECK(cut > 0.3);  // it does cut the corner
 }
 
 TEST_CASE("stairs: the trajectory follows the surface height") {
