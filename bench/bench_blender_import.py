@@ -92,21 +92,32 @@ def main():
     try:
         big = os.path.join(folder, "scan_%d.ply" % args.points)
         size = write_ply(big, args.points)
-        print("Blender %s; %d points, %.0f MB binary PLY (xyz float, rgb uchar)"
-              % (bpy.app.version_string, args.points, size / 1e6), flush=True)
+        print("Blender %s; %d points, %.0f MB binary PLY (xyz float, rgb uchar); "
+              "load average %.1f on %d cores" % (bpy.app.version_string, args.points,
+                                                size / 1e6, os.getloadavg()[0], os.cpu_count()),
+              flush=True)
 
-        # asiswalk, split into the read and the Blender side, then the operator end to end
-        start = time.perf_counter()
+        # the stages one by one, then the operator end to end
+        clear_scene()
+        clock = time.perf_counter
+        t0 = clock()
         cloud = asiswalk.read_scan([big])
-        read_s = time.perf_counter() - start
-        mesh_s, _ = timed(lambda: scan_import.create_point_cloud_object(
-            bpy.context.scene.collection, cloud, "scan"))
-        del cloud
+        t1 = clock()
+        obj = scan_import.create_point_cloud_object(bpy.context.scene.collection, cloud, "scan")
+        t2 = clock()
+        bpy.context.view_layer.update()
+        t3 = clock()
+        scan_import.add_point_display(obj)
+        bpy.context.view_layer.update()
+        t4 = clock()
+        del cloud, obj
+        print("  stages: read_scan %.2f s (%.0f MB/s); mesh + attributes (foreach_set) %.2f s; "
+              "depsgraph update %.2f s; points display (Mesh to Points) + update %.2f s"
+              % (t1 - t0, size / (t1 - t0) / 1e6, t2 - t1, t3 - t2, t4 - t3), flush=True)
         op_s, op_n = timed(lambda: bpy.ops.asiswalk.import_scan(filepath=big, origin="AUTO"))
         assert op_n == args.points, op_n
-        print("asiswalk Import Scan, end to end: %.2f s (%.1f M points/s)  [read_scan %.2f s "
-              "= %.0f MB/s; mesh + attributes + update %.2f s; the rest: points display]"
-              % (op_s, args.points / op_s / 1e6, read_s, size / read_s / 1e6, mesh_s), flush=True)
+        print("asiswalk Import Scan (bpy.ops.asiswalk.import_scan), end to end: %.2f s "
+              "(%.1f M points/s)" % (op_s, args.points / op_s / 1e6), flush=True)
 
         name, importer = blender_ply_importer()
         small_n = min(1_000_000, args.points)
