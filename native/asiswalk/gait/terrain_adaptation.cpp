@@ -11,7 +11,7 @@ namespace {
 // Writes phi'(phi) and z'(phi) for one trajectory; returns the number of clamped phases.
 template <class Offset>
 std::size_t adapt_one(ConstDoubles phases, ConstDoubles traj, double fx, double fy,
-                      const Offset& offset, double* out, double* remapped) {
+                      const Offset& offset, bool remap_height, double* out, double* remapped) {
   const std::size_t n = phases.size;
   auto y = [&](std::size_t i) { return traj[3 * i] * fx + traj[3 * i + 1] * fy; };
   const double y0 = y(0), advance = y(n - 1) - y0;
@@ -24,7 +24,8 @@ std::size_t adapt_one(ConstDoubles phases, ConstDoubles traj, double fx, double 
       p = p < 0.0 ? 0.0 : 1.0;
     }
     remapped[i] = p;
-    const double z_at = interpolate_linear(phases, traj.data, 3, 2, p, &hint);
+    const double z_at =
+        remap_height ? interpolate_linear(phases, traj.data, 3, 2, p, &hint) : traj[3 * i + 2];
     out[3 * i] = traj[3 * i];
     out[3 * i + 1] = traj[3 * i + 1];
     out[3 * i + 2] = z0 + (z_at - z0) + offset(p);  // z(0) + d(phi') + g(phi')
@@ -79,10 +80,11 @@ TerrainAdaptationResult adapt_to_terrain(ConstDoubles phases, ConstDoubles pelvi
       [&](double p) {
         return pelvis_height_offset(p, pelvis_advance, ankle_advance, terrain_height);
       },
-      r.pelvis.data(), r.pelvis_remapped_phase.data());
+      options.remap_reference_height, r.pelvis.data(), r.pelvis_remapped_phase.data());
   r.clamped_phases += adapt_one(
       phases, ankle, fx, fy,
-      [&](double p) { return ankle_height_offset(p, terrain_height, v1, v2); }, r.ankle.data(),
+      [&](double p) { return ankle_height_offset(p, terrain_height, v1, v2); },
+      options.remap_reference_height, r.ankle.data(),
       r.ankle_remapped_phase.data());
   return r;
 }

@@ -35,6 +35,11 @@ struct TerrainAdaptationOptions {
   // v_A2, metres per unit phase; NaN (default) means h_t, the paper's choice
   double ankle_end_velocity = std::numeric_limits<double>::quiet_NaN();
   std::array<double, 2> forward{0.0, 1.0};  // locomotion direction in plan (normalised here)
+  // true (default, Eqs. 2-3 as printed): d(phi') = z(phi') - z(0), the reference height
+  // read at the remapped phase. false: d = z(phi) - z(0) in time and only g(phi') uses the
+  // remapped phase, so that h_t = 0 returns the input unchanged (phi' != phi otherwise
+  // warps the reference's own vertical motion: see docs/gait_synthesis.md).
+  bool remap_reference_height = true;
 };
 
 struct TerrainAdaptationResult {

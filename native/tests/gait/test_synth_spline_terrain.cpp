@@ -187,3 +187,26 @@ TEST_CASE("terrain adaptation rejects bad input") {
   o.forward = {0.0, 0.0};
   CHECK_THROWS_AS(adapt_to_terrain(st.phases, st.pelvis, st.ankle, 0.1, o), ParameterError);
 }
+
+TEST_CASE("remap_reference_height = false keeps the reference's vertical motion in time") {
+  FlatStep st;  // non-uniform advance: phi' != phi
+  TerrainAdaptationOptions o;
+  o.remap_reference_height = false;
+  auto same = adapt_to_terrain(st.phases, st.pelvis, st.ankle, 0.0, o);
+  for (std::size_t i = 0; i < st.pelvis.size(); ++i) {
+    CHECK(same.pelvis[i] == doctest::Approx(st.pelvis[i]).epsilon(1e-14));
+    CHECK(same.ankle[i] == doctest::Approx(st.ankle[i]).epsilon(1e-14));
+  }
+  auto as_written = adapt_to_terrain(st.phases, st.pelvis, st.ankle, 0.0);
+  double max_diff = 0;
+  for (std::size_t i = 0; i < st.phases.size(); ++i)
+    max_diff = std::max(max_diff, std::abs(as_written.ankle[3 * i + 2] - st.ankle[3 * i + 2]));
+  CHECK(max_diff > 1e-3);  // as printed, the warp moves the ankle height even for h_t = 0
+  // g is still applied at phi': end heights are the same in both readings
+  auto up = adapt_to_terrain(st.phases, st.pelvis, st.ankle, 0.2, o);
+  const std::size_t n = st.phases.size();
+  CHECK(up.ankle[3 * (n - 1) + 2] == doctest::Approx(st.ankle[3 * (n - 1) + 2] + 0.2).epsilon(1e-12));
+  const std::size_t i = 30;
+  const double pa = up.ankle_remapped_phase[i];
+  CHECK(up.ankle[3 * i + 2] == doctest::Approx(st.ankle[3 * i + 2] + ankle_height_offset(pa, 0.2, 0.0, 0.2)).epsilon(1e-12));
+}
