@@ -186,8 +186,9 @@ def _read_laz(path: str) -> dict:
     dims = set(las.point_format.dimension_names)
     if {"red", "green", "blue"} <= dims:
         rgb = np.column_stack([np.asarray(las.red), np.asarray(las.green), np.asarray(las.blue)])
-        # As the native reader: 16-bit colour unless the first 4 MiB of records stay within 0-255.
-        first = max(1, (4 << 20) // las.header.point_format.size)
+        # As the native reader: 16-bit colour unless the records of its first read
+        # buffer (128 KiB) stay within 0-255.
+        first = max(1, (128 << 10) // las.header.point_format.size)
         shift = 8 if len(rgb) and int(rgb[:first].max()) > 255 else 0
         part["colors"] = np.minimum(rgb.astype(np.uint32) >> shift, 255).astype(np.uint8)
     return part

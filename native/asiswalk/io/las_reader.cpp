@@ -178,23 +178,27 @@ void read_las(ByteSource& src, PointSink& sink, const ReadScanOptions& options) 
   }
   sink.begin_file(src.name(), ff, file_units, count);
   src.seek(point_offset);
-  const std::size_t per_chunk = std::max<std::size_t>(1, src.buffer_bytes() / record);
-  int rgb_shift = -1;
+  const std::size_t per_chunk = kBlockPoints;
+  int rgb_shift = 8;
+  if (ff.colors && count > 0) {
+    // Files should store 16-bit colour; some store 0-255. Decide from the
+    // records in the first read buffer (chunk_bytes; the Python LAZ path mirrors this).
+    std::size_t first = static_cast<std::size_t>(
+        std::min<std::uint64_t>(count, std::max<std::size_t>(1, src.buffer_bytes() / record)));
+    if (src.fill(first * record) < first * record) src.fail("truncated inside the point data");
+    unsigned mx = 0;
+    for (std::size_t i = 0; i < first; ++i)
+      for (int k = 0; k < 3; ++k)
+        mx = std::max<unsigned>(mx, le<std::uint16_t>(src.data() + i * record + kRgbOffset[fmt] + 2 * k));
+    rgb_shift = mx > 255 ? 8 : 0;
+  }
   std::uint64_t done = 0;
   while (done < count) {
     std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(per_chunk, count - done));
     if (src.fill(n * record) < n * record) src.fail("truncated inside the point data");
     const char* base = src.data();
-    if (rgb_shift < 0 && ff.colors) {
-      // Files should store 16-bit colour; some store 0-255. Decide from the first chunk.
-      unsigned mx = 0;
-      for (std::size_t i = 0; i < n; ++i)
-        for (int k = 0; k < 3; ++k)
-          mx = std::max<unsigned>(mx, le<std::uint16_t>(base + i * record + kRgbOffset[fmt] + 2 * k));
-      rgb_shift = mx > 255 ? 8 : 0;
-    }
     Chunk& c = sink.chunk(n);
-    decode_columns(base, record, n, cols, !kHostLittleEndian, c, std::max(rgb_shift, 0));
+    decode_columns(base, record, n, cols, !kHostLittleEndian, c, rgb_shift);
     for (std::size_t i = 0; i < n; ++i)
       for (int k = 0; k < 3; ++k) c.xyz[3 * i + k] = c.xyz[3 * i + k] * scale[k] + offset[k];
     if (fmt < 6)

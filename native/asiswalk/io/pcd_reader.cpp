@@ -201,7 +201,7 @@ void read_pcd(ByteSource& src, PointSink& sink, const ReadScanOptions& options) 
                " points (" + std::to_string(need) + " bytes) but only " +
                std::to_string(src.remaining()) + " bytes follow");
     begin(npts);
-    const std::size_t per_chunk = std::max<std::size_t>(1, src.buffer_bytes() / stride);
+    const std::size_t per_chunk = kBlockPoints;
     std::uint64_t done = 0;
     while (done < npts) {
       std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(per_chunk, npts - done));
@@ -245,7 +245,7 @@ void read_pcd(ByteSource& src, PointSink& sink, const ReadScanOptions& options) 
     begin(npts);
     // Field-major: field f's values for all points start at npts * offset_f,
     // one every size*count bytes.
-    const std::size_t per_chunk = 262144;
+    const std::size_t per_chunk = kBlockPoints;
     std::uint64_t done = 0;
     while (done < npts) {
       std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(per_chunk, npts - done));

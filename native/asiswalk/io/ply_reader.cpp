@@ -227,7 +227,7 @@ void read_ply(ByteSource& src, PointSink& sink, const ReadScanOptions& options) 
                  std::to_string(vertex.count) + " vertices (" + std::to_string(need) +
                  " bytes) but only " + std::to_string(src.remaining()) + " bytes follow");
       sink.begin_file(src.name(), fields, Units::Auto, vertex.count);
-      const std::size_t per_chunk = std::max<std::size_t>(1, src.buffer_bytes() / stride);
+      const std::size_t per_chunk = kBlockPoints;
       std::uint64_t done = 0;
       while (done < vertex.count) {
         std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(per_chunk, vertex.count - done));

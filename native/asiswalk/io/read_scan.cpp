@@ -160,8 +160,10 @@ ByteSource ByteSource::open_file(const std::string& path, std::size_t buffer_byt
   return s;
 }
 
-ByteSource ByteSource::from_memory(const void* data, std::size_t size, std::string name) {
+ByteSource ByteSource::from_memory(const void* data, std::size_t size, std::string name,
+                                   std::size_t buffer_bytes) {
   ByteSource s;
+  s.buffer_bytes_ = std::max<std::size_t>(buffer_bytes, 64u << 10);
   s.name_ = std::move(name);
   s.base_ = static_cast<const char*>(data);
   s.size_ = size;
@@ -410,8 +412,12 @@ void PointSink::commit(std::size_t n, std::uint64_t bytes_done) {
   if (cloud_fields_.classification)
     append_kept(cloud_.classification, chunk_.classification.data(), n, 1, kp);
   if (progress_ && total_bytes_ > 0) {
-    double f = static_cast<double>(bytes_before_ + bytes_done) / static_cast<double>(total_bytes_);
-    progress_->report(std::min(1.0, f), "read " + fs::path(file_name_).filename().string());
+    double f = std::min(1.0, static_cast<double>(bytes_before_ + bytes_done) /
+                                 static_cast<double>(total_bytes_));
+    if (f >= last_reported_ + 0.005 || f == 1.0) {  // at most ~200 callbacks per read
+      last_reported_ = f;
+      progress_->report(f, "read " + fs::path(file_name_).filename().string());
+    }
   }
 }
 
@@ -497,7 +503,7 @@ cloud::PointCloud read_scan_memory(const void* data, std::size_t size, const std
                                    Progress* progress) {
   cloud::PointCloud cloud;
   PointSink sink(cloud, options, progress, size);
-  ByteSource src = ByteSource::from_memory(data, size, name);
+  ByteSource src = ByteSource::from_memory(data, size, name, options.chunk_bytes);
   if (format == ScanFormat::Unknown) {
     format = detect_format(name, static_cast<const char*>(data), std::min<std::size_t>(size, 512));
   }

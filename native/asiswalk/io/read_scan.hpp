@@ -41,7 +41,10 @@ struct ReadScanOptions {
   std::optional<std::array<double, 3>> origin;    // world metres; none = first finite point of
                                                   // the first file, each axis rounded to whole
                                                   // metres (0 where |value| < 1000 m)
-  std::size_t chunk_bytes = 4u << 20;             // read buffer, bytes; >= 64 KiB
+  std::size_t chunk_bytes = 128u << 10;           // read buffer, bytes (>= 64 KiB): small
+                                                  // enough to stay in L2 between read()
+                                                  // and decoding (128 KiB measured 2x
+                                                  // faster than 4 MiB, BENCHMARKS.md)
 };
 
 // Reads and merges `paths` (at least one). Attributes (normals, colours,

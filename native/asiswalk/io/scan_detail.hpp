@@ -27,7 +27,8 @@ class ByteSource {
  public:
   // Throws FileError when the path is missing, a directory or unreadable.
   static ByteSource open_file(const std::string& path, std::size_t buffer_bytes);
-  static ByteSource from_memory(const void* data, std::size_t size, std::string name);
+  static ByteSource from_memory(const void* data, std::size_t size, std::string name,
+                                std::size_t buffer_bytes);
   ByteSource(ByteSource&& other) noexcept;
   ByteSource& operator=(ByteSource&&) = delete;
   ~ByteSource();
@@ -64,7 +65,7 @@ class ByteSource {
   std::size_t pos_ = 0, end_ = 0;  // current and end of valid bytes in base_
   std::uint64_t window_offset_ = 0;  // file offset of base_[0]
   std::uint64_t size_ = 0;
-  std::size_t buffer_bytes_ = 4u << 20;
+  std::size_t buffer_bytes_ = 128u << 10;
   std::int64_t line_ = 0;
 };
 
@@ -72,6 +73,10 @@ class ByteSource {
 struct FileFields {
   bool normals = false, colors = false, intensity = false, classification = false;
 };
+
+// Points decoded per pass in the binary readers: the Chunk (~250 KB) stays in
+// L2 between decoding and commit; the read buffer itself is larger (chunk_bytes).
+constexpr std::size_t kBlockPoints = 8192;
 
 // One decoded chunk, filled by a reader then handed to PointSink::commit.
 struct Chunk {
@@ -115,6 +120,7 @@ class PointSink {
   std::string file_name_;
   Chunk chunk_;
   std::size_t chunk_points_ = 65536;
+  double last_reported_ = -1;
 };
 
 // One reader per format; each reads the whole (remaining) source into sink.
