@@ -28,7 +28,14 @@ void append(std::string& s, double v, int precision) {
   char buf[64];
   if (std::abs(v) < 0.5 * std::pow(10.0, -precision)) v = 0.0;  // no "-0.000000"
   int n = std::snprintf(buf, sizeof buf, "%.*f", precision, v);
-  s.append(buf, static_cast<std::size_t>(n));
+  if (n < 0) return;
+  if (static_cast<std::size_t>(n) < sizeof buf) {
+    s.append(buf, static_cast<std::size_t>(n));
+  } else {  // a huge value: %f needs more room
+    std::string big(static_cast<std::size_t>(n) + 1, '\0');
+    std::snprintf(big.data(), big.size(), "%.*f", precision, v);
+    s.append(big.data(), static_cast<std::size_t>(n));
+  }
 }
 
 }  // namespace
