@@ -1,6 +1,8 @@
 # Benchmarks: each bench/*.cpp is one executable linked to the whole core and,
 # when found, to PCL (the peer several issues name). Built with
 # -DASISWALK_BUILD_BENCH=ON; see BENCHMARKS.md for the commands and figures.
+# PCL's VTK dependency links MPI::MPI_C, which FindMPI only defines with C enabled.
+enable_language(C)
 find_package(PCL 1.12 QUIET COMPONENTS common io features filters segmentation search kdtree)
 file(GLOB bench_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 foreach(src ${bench_sources})
