@@ -1,0 +1,114 @@
+#include "asiswalk/gait/synth_step.hpp"
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "asiswalk/error.hpp"
+#include "asiswalk/gait/terrain_adaptation.hpp"
+
+namespace asiswalk::gait {
+
+namespace {
+
+struct LegDofs {
+  int flexion, adduction, rotation, knee;
+};
+
+LegDofs leg_dofs(int side) {  // 0 = left, 1 = right
+  const char* s = side == 0 ? "_l" : "_r";
+  auto idx = [&](const std::string& name) {
+    const int i = body::dof_index(name);
+    if (i < 0) throw ParameterError("dhm", "DOF table lacks " + name);
+    return i;
+  };
+  return {idx(std::string("hip") + s + "_flexion"), idx(std::string("hip") + s + "_adduction"),
+          idx(std::string("hip") + s + "_rotation"), idx(std::string("knee") + s + "_flexion")};
+}
+
+LegIkOptions rom_options(const LegDofs& d, double tolerance) {
+  const auto& t = body::dof_table();
+  LegIkOptions o;
+  o.hip_flexion_min_deg = t[d.flexion].min; o.hip_flexion_max_deg = t[d.flexion].max;
+  o.hip_adduction_min_deg = t[d.adduction].min; o.hip_adduction_max_deg = t[d.adduction].max;
+  o.hip_internal_rotation_min_deg = t[d.rotation].min;
+  o.hip_internal_rotation_max_deg = t[d.rotation].max;
+  o.knee_flexion_min_deg = t[d.knee].min; o.knee_flexion_max_deg = t[d.knee].max;
+  o.tolerance = tolerance;
+  return o;
+}
+
+}  // namespace
+
+SynthStepResult synthesise_step(const body::Dhm& dhm, const GaitStep& ref,
+                                const std::vector<double>& phases, const SynthStepOptions& o) {
+  const std::size_t n = phases.size();
+  constexpr std::size_t D = body::kDhmDofCount;
+  if (n < 4) throw ParameterError("phases", "needs at least 4 phases");
+  if (ref.dofs.size() != n * D || ref.pelvis.size() != 3 * n || ref.swing_ankle.size() != 3 * n ||
+      ref.stance_ankle.size() != 3 * n)
+    throw ParameterError("reference", "step arrays do not match the phase grid");
+  if (!std::isfinite(o.terrain_height) || std::abs(o.terrain_height) > 0.5)
+    throw ParameterError("terrain_height", "must be finite with |h_t| <= 0.5 m");
+  if (ref.stance_foot != 0 && ref.stance_foot != 1)
+    throw ParameterError("reference", "stance_foot must be 0 (left) or 1 (right)");
+
+  // A9 in the step frame (its Y is the walking axis: forward = (0, 1)).
+  TerrainAdaptationOptions ta;
+  ta.remap_reference_height = o.remap_reference_height;
+  const auto adapted = adapt_to_terrain(phases, ref.pelvis, ref.swing_ankle, o.terrain_height, ta);
+
+  const double h = ref.heading * (kPi / 180.0);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(h, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d origin(ref.origin[0], ref.origin[1], ref.origin[2]);
+  auto to_world = [&](const double* p) { return Eigen::Vector3d(origin + R * Eigen::Vector3d(p[0], p[1], p[2])); };
+
+  const int stance = ref.stance_foot, swing = 1 - stance;
+  const LegDofs legs[2] = {leg_dofs(0), leg_dofs(1)};
+  const LegIkOptions rom[2] = {rom_options(legs[0], o.ik_tolerance), rom_options(legs[1], o.ik_tolerance)};
+  const LegGeometry geom[2] = {{dhm.dimensions.thigh, dhm.dimensions.shank, LegSide::Left},
+                               {dhm.dimensions.thigh, dhm.dimensions.shank, LegSide::Right}};
+  const int hip_joint[2] = {body::kHipL, body::kHipR};
+
+  SynthStepResult r;
+  r.dofs.assign(ref.dofs.begin(), ref.dofs.end());
+  r.pelvis.resize(3 * n);
+  r.swing_ankle.resize(3 * n);
+  r.stance_ankle.resize(3 * n);
+  r.reached.assign(2 * n, 0);
+  double joints[body::kDhmJointCount * 3], rots[body::kDhmJointCount * 4];
+  for (std::size_t i = 0; i < n; ++i) {
+    double* q = &r.dofs[i * D];
+    q[2] += adapted.pelvis[3 * i + 2] - ref.pelvis[3 * i + 2];  // x' = x, y' = y
+    body::dhm_pose(dhm, q, joints, rots, nullptr);
+    const double* pq = &rots[body::kPelvis * 4];
+    const Eigen::Matrix3d P = Eigen::Quaterniond(pq[0], pq[1], pq[2], pq[3]).toRotationMatrix();
+    const Eigen::Vector3d targets[2] = {to_world(&ref.stance_ankle[3 * i]), to_world(&adapted.ankle[3 * i])};
+    const Eigen::Vector3d pelvis_world = to_world(&adapted.pelvis[3 * i]);
+    for (int c = 0; c < 3; ++c) {
+      r.pelvis[3 * i + c] = pelvis_world[c];
+      r.stance_ankle[3 * i + c] = targets[0][c];
+      r.swing_ankle[3 * i + c] = targets[1][c];
+    }
+    bool missed = false, clamped = false;
+    for (int role = 0; role < 2; ++role) {  // 0 stance, 1 swing
+      const int side = role == 0 ? stance : swing;
+      const LegDofs& d = legs[side];
+      const Eigen::Vector3d hip(joints[hip_joint[side] * 3], joints[hip_joint[side] * 3 + 1],
+                                joints[hip_joint[side] * 3 + 2]);
+      const auto ik = solve_leg_ik(hip, P, targets[role], deg_to_rad(q[d.rotation]), geom[side], rom[side]);
+      q[d.flexion] = rad_to_deg(ik.angles.hip_flexion);
+      q[d.adduction] = rad_to_deg(ik.angles.hip_adduction);
+      q[d.rotation] = rad_to_deg(ik.angles.hip_internal_rotation);
+      q[d.knee] = rad_to_deg(ik.angles.knee_flexion);
+      r.reached[2 * i + role] = ik.reached;
+      missed |= !ik.reached;
+      clamped |= ik.clamped != 0;
+      r.max_ankle_error = std::max(r.max_ankle_error, ik.distance_short);
+    }
+    r.unreached_frames += missed;
+    r.clamped_frames += clamped;
+  }
+  return r;
+}
+
+}  // namespace asiswalk::gait
