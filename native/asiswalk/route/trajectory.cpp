@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <tuple>
 
 #include "asiswalk/env/kd_index.hpp"
 #include "asiswalk/error.hpp"
@@ -123,71 +124,144 @@ class ObstacleField {
     double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
     for (const auto& q : raw.p)
       for (int d = 0; d < 3; ++d) { lo[d] = std::min(lo[d], q[d]); hi[d] = std::max(hi[d], q[d]); }
+    // Points stacked in plan (a wall seen at many heights) become one row per 1 cm plan cell
+    // and height bin, keeping their z range: a row is in a sample's band iff one of its
+    // points is, as long as the bin is no taller than the band.
+    const double bin = std::min(0.5, band_hi - band_lo);
+    struct Key { std::int64_t x, y, z; std::uint32_t k; };
+    std::vector<Key> keys;
     for (std::size_t k = 0; k < m; ++k) {
       const float* q = &pts[3 * k];
       if (q[0] >= lo[0] - reach && q[0] <= hi[0] + reach && q[1] >= lo[1] - reach &&
           q[1] <= hi[1] + reach && q[2] >= lo[2] + band_lo && q[2] <= hi[2] + band_hi)
-        local_.insert(local_.end(), q, q + 3);
+        keys.push_back({static_cast<std::int64_t>(std::floor(q[0] / 0.01)),
+                        static_cast<std::int64_t>(std::floor(q[1] / 0.01)),
+                        static_cast<std::int64_t>(std::floor(q[2] / bin)), static_cast<std::uint32_t>(k)});
     }
-    index_ = std::make_unique<env::KdIndex<2>>(local_.data(), local_.size() / 3, 3);
+    std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
+      return std::tie(a.x, a.y, a.z, a.k) < std::tie(b.x, b.y, b.z, b.k);
+    });
+    for (std::size_t i = 0; i < keys.size();) {
+      std::size_t j = i;
+      const float* first = &pts[3 * keys[i].k];
+      float zmin = first[2], zmax = first[2];
+      for (; j < keys.size() && keys[j].x == keys[i].x && keys[j].y == keys[i].y && keys[j].z == keys[i].z; ++j) {
+        zmin = std::min(zmin, pts[3 * keys[j].k + 2]);
+        zmax = std::max(zmax, pts[3 * keys[j].k + 2]);
+      }
+      local_.insert(local_.end(), {first[0], first[1], zmin, zmax});
+      i = j;
+    }
+    index_ = std::make_unique<env::KdIndex<2>>(local_.data(), local_.size() / 4, 4);
   }
   bool empty() const { return local_.empty(); }
-  // Nearest point within `radius` (plan) whose height above `surface_z` is in the band.
-  bool nearest(double x, double y, double surface_z, double radius, double& ox, double& oy) const {
-    if (local_.empty()) return false;
+  // Plan positions (x, y pairs) of the band points within `radius` of (x, y).
+  void gather(double x, double y, double surface_z, double radius, std::vector<float>& xy) const {
+    xy.clear();
+    if (local_.empty()) return;
     const float q[2] = {static_cast<float>(x), static_cast<float>(y)};
     index_->within(q, static_cast<float>(radius), found_);
     for (const auto& [k, d] : found_) {
-      const double above = local_[3 * k + 2] - surface_z;
-      if (above < band_lo_ || above > band_hi_) continue;
-      ox = local_[3 * k];
-      oy = local_[3 * k + 1];
-      return true;
+      if (local_[4 * k + 3] - surface_z < band_lo_ || local_[4 * k + 2] - surface_z > band_hi_) continue;
+      xy.push_back(local_[4 * k]);
+      xy.push_back(local_[4 * k + 1]);
     }
-    return false;
+  }
+  // Nearest point within `radius` (plan) whose height above `surface_z` is in the band;
+  // its distance, or +inf when there is none.
+  double nearest(double x, double y, double surface_z, double radius, double& ox, double& oy) const {
+    if (local_.empty()) return std::numeric_limits<double>::infinity();
+    const float q[2] = {static_cast<float>(x), static_cast<float>(y)};
+    index_->within(q, static_cast<float>(radius), found_);
+    for (const auto& [k, d] : found_) {
+      if (local_[4 * k + 3] - surface_z < band_lo_ || local_[4 * k + 2] - surface_z > band_hi_) continue;
+      ox = local_[4 * k];
+      oy = local_[4 * k + 1];
+      return std::hypot(x - ox, y - oy);
+    }
+    return std::numeric_limits<double>::infinity();
   }
 
  private:
   double band_lo_, band_hi_;
-  std::vector<float> local_;
+  std::vector<float> local_;  // x, y, z_min, z_max
   std::unique_ptr<env::KdIndex<2>> index_;
   mutable std::vector<std::pair<std::uint32_t, float>> found_;
 };
 
-// One linearised constraint n . p <= n . t (tube) or n . p >= n . t (obstacle), as a
-// penalty on the normal component only, so the sample slides freely along it.
+// One linearised constraint n . p <= n . t, as a penalty on the normal component only, so
+// the sample slides freely along it.
 struct Plane {
   double nx = 0, ny = 0, tx = 0, ty = 0;
 };
 
-// Constraints of a sample at (x, y) with nearest S^O point q: the tube (within r(q) - c of
-// S^O) and the nearest obstacle point (at least c away, pushed toward S^O's side).
-int constraints_at(double x, double y, const Near& q, double c, const ObstacleField& field, Plane out[2],
-                   bool tube = true) {
+// The band points near one sample, gathered by one kd-tree search of radius c + slack
+// around where the sample was; valid while the sample stays within `slack` of there
+// (every point within c of it is then in the list), so the iterations search the tree
+// only when a sample has moved that far.
+class LocalObstacles {
+ public:
+  LocalObstacles(const ObstacleField& field, std::size_t count, double c, double slack)
+      : field_(field), lists_(count), c_(c), slack_(slack) {}
+
+  // Nearest band point within c of (x, y) for sample i (surface height z): its distance
+  // (+inf if none) and position.
+  double nearest(std::size_t i, double x, double y, double z, double& ox, double& oy) {
+    if (field_.empty() || c_ <= 0) return std::numeric_limits<double>::infinity();
+    List& l = lists_[i];
+    if (!l.built || std::hypot(x - l.x, y - l.y) > slack_ || std::fabs(z - l.z) > 0.05) {
+      l = List{true, x, y, z, {}};
+      field_.gather(x, y, z, c_ + slack_, l.xy);
+    }
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < l.xy.size(); k += 2) {
+      const double d = std::hypot(x - l.xy[k], y - l.xy[k + 1]);
+      if (d < best) { best = d; ox = l.xy[k]; oy = l.xy[k + 1]; }
+    }
+    return best < c_ ? best : std::numeric_limits<double>::infinity();
+  }
+
+ private:
+  struct List {
+    bool built = false;
+    double x = 0, y = 0, z = 0;
+    std::vector<float> xy;
+  };
+  const ObstacleField& field_;
+  std::vector<List> lists_;
+  double c_, slack_;
+};
+
+// Constraints of sample i at (x, y) with nearest S^O point q: the tube (within r(q) - c of
+// S^O; only when `tube`) and the nearest obstacle point (at least c away, pushed toward
+// S^O's side). Each as n . p <= n . t.
+int constraints_at(std::size_t i, double x, double y, const Near& q, double c, LocalObstacles& obstacles,
+                   Plane out[2], bool tube = true) {
   int count = 0;
   const double delta = std::max(0.0, q.r - c);
   const double dx = x - q.x, dy = y - q.y, d = std::hypot(dx, dy);
   if (tube && d > delta + 1e-9) {
     out[count++] = Plane{dx / d, dy / d, q.x + delta * dx / d, q.y + delta * dy / d};
   }
-  double ox, oy;
-  if (c > 0 && field.nearest(x, y, q.z, c, ox, oy)) {
+  double ox = 0, oy = 0;
+  if (std::isfinite(obstacles.nearest(i, x, y, q.z, ox, oy))) {
     double nx = q.x - ox, ny = q.y - oy, nn = std::hypot(nx, ny);
     if (nn < 1e-9) { nx = x - ox; ny = y - oy; nn = std::hypot(nx, ny); }
     if (nn < 1e-9) { nx = 1; ny = 0; nn = 1; }
     nx /= nn; ny /= nn;
     if (nx * (x - ox) + ny * (y - oy) < c - 1e-9) out[count++] = Plane{-nx, -ny, ox + c * nx, oy + c * ny};
   }
-  return count;  // each as n . p <= n . t
+  return count;
 }
 
 // Moves (x, y) onto the feasible side of its constraints (a few alternating rounds).
 // tube = false: the obstacle clearance only (the tube is a guide for the optimisation,
 // the clearance is the guarantee).
-void project(double& x, double& y, const Near& q, double c, const ObstacleField& field, bool tube = true) {
+void project(std::size_t i, double& x, double& y, const Near& q, double c, LocalObstacles& obstacles,
+             bool tube = true) {
   for (int round = 0; round < 6; ++round) {
     Plane planes[2];
-    const int n = constraints_at(x, y, q, c, field, planes, tube);
+    const int n = constraints_at(i, x, y, q, c, obstacles, planes, tube);
     if (n == 0) return;
     for (int k = 0; k < n; ++k) {
       const Plane& pl = planes[k];
@@ -251,6 +325,7 @@ TrajectoryResult walking_trajectory(const env::NavGraph& g, const std::int32_t* 
   double r_max = 0;
   for (double rr : raw.r) r_max = std::max(r_max, rr);
   const ObstacleField field(obstacles, m, raw, r_max + c + 1.0, o.obstacle_band_low_m, o.obstacle_band_high_m);
+  LocalObstacles near_samples(field, N, c, 0.3);
   const double window = 2.0;  // metres of S^O searched around a sample's last nearest point
   auto near_of = [&](double px, double py, double s_prev) {
     return nearest_on(raw, px, py, s_prev - window, s_prev + window);
@@ -308,12 +383,12 @@ TrajectoryResult walking_trajectory(const env::NavGraph& g, const std::int32_t* 
       for (std::size_t i = 1; i + 1 < N; ++i) {
         const Near q = near_of(x[i], y[i], sn[i]);
         sn[i] = q.s;
-        plane_count[i] = constraints_at(x[i], y[i], q, c, field, &planes[2 * i]);
+        plane_count[i] = constraints_at(i, x[i], y[i], q, c, near_samples, &planes[2 * i]);
       }
     }
     for (std::size_t i = 1; i + 1 < N; ++i) {
       const Near q = near_of(x[i], y[i], sn[i]);
-      project(x[i], y[i], q, c, field);
+      project(i, x[i], y[i], q, c, near_samples);
       sn[i] = near_of(x[i], y[i], q.s).s;
     }
   }
@@ -328,6 +403,8 @@ TrajectoryResult walking_trajectory(const env::NavGraph& g, const std::int32_t* 
   line.finish();
   std::vector<std::array<double, 3>> out;
   std::vector<double> out_s;
+  const std::size_t max_out = static_cast<std::size_t>(std::ceil(line.length() / o.spacing_m)) + 2;
+  LocalObstacles near_out(field, max_out, c, 0.3);
   for (int pass = 0; pass < 2; ++pass) {
     const double Lo = line.length();
     std::vector<double> ts;
@@ -343,7 +420,7 @@ TrajectoryResult walking_trajectory(const env::NavGraph& g, const std::int32_t* 
       line.at(ts[k], out[k], out_s[k]);
       Near q = near_of(out[k][0], out[k][1], out_s[k]);
       if (k > 0 && k + 1 < ts.size()) {
-        project(out[k][0], out[k][1], q, c, field, false);
+        project(k, out[k][0], out[k][1], q, c, near_out, false);
         q = near_of(out[k][0], out[k][1], q.s);
         out[k][2] = q.z;
       }
@@ -390,8 +467,8 @@ TrajectoryResult walking_trajectory(const env::NavGraph& g, const std::int32_t* 
   for (std::size_t k = 0; k < M; ++k) {
     const Near q = near_of(out[k][0], out[k][1], out_s[k]);
     double ox, oy;
-    if (!field.nearest(out[k][0], out[k][1], q.z, c + 0.5, ox, oy)) continue;
-    const double d = std::hypot(out[k][0] - ox, out[k][1] - oy);
+    const double d = field.nearest(out[k][0], out[k][1], q.z, c + 0.5, ox, oy);
+    if (!std::isfinite(d)) continue;
     if (d < c - 1e-4) ++r.tight_samples;
     r.min_clearance_m = std::min(r.min_clearance_m, static_cast<float>(d));
   }
