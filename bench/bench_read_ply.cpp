@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include <sys/resource.h>
+
 #include "asiswalk/io/read_scan.hpp"
 
 #ifdef ASISWALK_HAVE_PCL
@@ -71,26 +73,39 @@ void warm(const std::string& path) {
   }
 }
 
+// Process CPU time (user + system): on a shared machine wall time also counts
+// the time other jobs hold the cores, so both are printed.
+double cpu_seconds() {
+  rusage r{};
+  getrusage(RUSAGE_SELF, &r);
+  return r.ru_utime.tv_sec + r.ru_utime.tv_usec * 1e-6 + r.ru_stime.tv_sec + r.ru_stime.tv_usec * 1e-6;
+}
+
 struct Stats {
-  double best, median;
+  double best, median, best_cpu;
 };
 
 template <class F>
 Stats time_runs(int repeat, F&& run) {
-  std::vector<double> t;
+  std::vector<double> t, c;
   for (int r = 0; r < repeat; ++r) {
+    double c0 = cpu_seconds();
     auto t0 = Clock::now();
     run();
     t.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    c.push_back(cpu_seconds() - c0);
   }
   std::sort(t.begin(), t.end());
-  return {t.front(), t[t.size() / 2]};
+  std::sort(c.begin(), c.end());
+  return {t.front(), t[t.size() / 2], c.front()};
 }
 
 void print(const char* who, Stats s, double bytes, double points) {
-  std::printf("%-28s best %7.3f s  %8.1f MB/s  %7.1f Mpoints/s   | median %7.3f s  %8.1f MB/s\n",
+  std::printf("%-24s wall best %7.3f s %7.1f MB/s %6.1f Mpt/s | median %7.3f s %7.1f MB/s"
+              " | cpu best %7.3f s %7.1f MB/s %6.1f Mpt/s\n",
               who, s.best, bytes / s.best / 1e6, points / s.best / 1e6, s.median,
-              bytes / s.median / 1e6);
+              bytes / s.median / 1e6, s.best_cpu, bytes / s.best_cpu / 1e6,
+              points / s.best_cpu / 1e6);
 }
 
 }  // namespace
@@ -147,7 +162,8 @@ int main(int argc, char** argv) {
   });
   if (got != n) std::fprintf(stderr, "PCL read %zu points, expected %zu\n", got, n);
   print("pcl::io::loadPLYFile", pcl_stats, bytes, static_cast<double>(n));
-  std::printf("speed-up (best): %.1fx\n", pcl_stats.best / ours.best);
+  std::printf("speed-up over PCL: %.1fx wall, %.1fx cpu\n", pcl_stats.best / ours.best,
+              pcl_stats.best_cpu / ours.best_cpu);
 #else
   std::printf("PCL not found at configure time: no peer figure\n");
 #endif

@@ -23,13 +23,14 @@ if [ -z "$CXX_BIN" ]; then
 fi
 
 echo "== fuzz: building with $CXX_BIN in $BUILD"
+mkdir -p "$BUILD"
 cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$CXX_BIN" \
   -DASISWALK_BUILD_FUZZ=ON -DASISWALK_BUILD_TESTS=OFF -DASISWALK_BUILD_PYTHON=OFF \
   -DASISWALK_BUILD_BENCH=OFF \
   -DCMAKE_CXX_FLAGS="-fsanitize=address,fuzzer-no-link -fno-omit-frame-pointer" \
-  > "$BUILD.configure.log" 2>&1 || { cat "$BUILD.configure.log" >&2; exit 1; }
-cmake --build "$BUILD" -j2 --target asiswalk_fuzz_all > "$BUILD.build.log" 2>&1 \
-  || { tail -50 "$BUILD.build.log" >&2; exit 1; }
+  > "$BUILD/configure.log" 2>&1 || { cat "$BUILD/configure.log" >&2; exit 1; }
+cmake --build "$BUILD" -j2 --target asiswalk_fuzz_all > "$BUILD/build.log" 2>&1 \
+  || { tail -50 "$BUILD/build.log" >&2; exit 1; }
 
 # Small generated seeds, one folder per target (regenerated each run).
 SEEDS="$BUILD/seeds"
