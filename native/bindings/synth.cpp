@@ -20,6 +20,7 @@
 #include "asiswalk/gait/leg_ik.hpp"
 #include "asiswalk/gait/nosing_avoidance.hpp"
 #include "asiswalk/gait/stance_interpolation.hpp"
+#include "asiswalk/gait/synth_step.hpp"
 #include "asiswalk/gait/terrain_adaptation.hpp"
 #include "bindings.hpp"
 
@@ -396,6 +397,35 @@ void bind_synth(py::module_& m) {
   }, py::arg("contact"), py::arg("toe"), py::arg("plane_point"), py::arg("plane_normal"),
      py::arg("plane_found") = true, py::arg("tolerance") = 0.0,
      "A12: heel-to-toe transition: p_c = toe when the toe is below the plane.");
+
+  // --- one step on flat / sloped ground (synth_step.hpp) -------------------------
+  m.def("synthesise_step", [](const body::Dhm& dhm, const GaitStep& step, py::handle phases,
+                              double terrain_height, bool remap_reference_height,
+                              double ik_tolerance) {
+    auto ph = doubles(phases, "phases");
+    SynthStepOptions o;
+    o.terrain_height = terrain_height;
+    o.remap_reference_height = remap_reference_height;
+    o.ik_tolerance = ik_tolerance;
+    SynthStepResult r;
+    {
+      py::gil_scoped_release release;
+      r = synthesise_step(dhm, step, std::vector<double>(ph.data, ph.data + ph.size), o);
+    }
+    const auto n = static_cast<py::ssize_t>(ph.size);
+    py::dict d;
+    d["dofs"] = arr(std::move(r.dofs), {n, static_cast<py::ssize_t>(body::kDhmDofCount)});
+    d["pelvis"] = arr(std::move(r.pelvis), {n, 3});
+    d["swing_ankle"] = arr(std::move(r.swing_ankle), {n, 3});
+    d["stance_ankle"] = arr(std::move(r.stance_ankle), {n, 3});
+    d["reached"] = to_numpy(std::move(r.reached), {n, 2}).attr("astype")("bool");
+    d["unreached_frames"] = r.unreached_frames;
+    d["clamped_frames"] = r.clamped_frames;
+    d["max_ankle_error"] = r.max_ankle_error;
+    return d;
+  }, py::arg("dhm"), py::arg("step"), py::arg("phases"), py::arg("terrain_height") = 0.0,
+     py::arg("remap_reference_height") = false, py::arg("ik_tolerance") = 1e-6,
+     "One step on flat/sloped ground from a reference GaitStep (see synth_step.hpp).");
 
   // --- A7 ---------------------------------------------------------------------
   m.def("locomotion_target", [](py::handle trajectory, Vec3 pelvis, std::size_t from_index,

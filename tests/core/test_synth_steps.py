@@ -169,3 +169,22 @@ def test_footprints_flat_and_stairs():
     assert t["passed_index"] == 1 and t["subgoal_index"] == 3
     with pytest.raises(asiswalk.ParameterError):
         gs.find_flat_footprint(w[:, :2], [0, 0, 0], [0, 1, 0], 0.7)
+
+
+def test_synthesise_step_on_a_real_clip_flat_and_ramp(shared_data):
+    clip = shared_data / "mocap" / "dataset-2_walk_normal_001.bvh"
+    if not clip.exists():
+        pytest.skip("reference clip absent")
+    analysis = asiswalk.analyse_gait(asiswalk.retarget(asiswalk.read_bvh(str(clip))))
+    step = analysis.steps[analysis.reference_step]
+    flat = gs.synthesise_step(analysis)
+    assert flat["dofs"].shape == (len(analysis.phases), 41)
+    assert flat["unreached_frames"] == 0
+    # same leg model as the DHM: with the reference's own ankles the angles come back exactly
+    np.testing.assert_allclose(flat["dofs"], np.asarray(step.dofs).reshape(-1, 41), atol=1e-9)
+    ht = step.length * math.tan(math.radians(3.0))
+    ramp = gs.synthesise_step(analysis, ht)
+    assert ramp["swing_ankle"][-1, 2] - flat["swing_ankle"][-1, 2] == pytest.approx(ht, abs=1e-9)
+    assert ramp["reached"][:, 1].all()
+    with pytest.raises(asiswalk.ParameterError):
+        gs.synthesise_step(analysis, step=len(analysis.steps))

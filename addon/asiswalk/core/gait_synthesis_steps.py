@@ -22,6 +22,7 @@ leg_forward_kinematics     A12     the same leg model forwards
 fit_contact_plane          A12     least-squares local terrain plane P
 update_contact_point       A12     heel-to-toe transition: p_c = toe below P
 fit_cubic_spline                   natural / clamped cubic spline (CubicSpline, callable)
+synthesise_step            A9+A12  one step on flat/sloped ground from a GaitAnalysis
 =========================  ======  ====================================================
 
 Bad arguments raise :class:`asiswalk.ParameterError` naming the argument; expected
@@ -41,7 +42,7 @@ __all__ = [
     "adapt_to_terrain", "avoid_nosings", "find_flat_footprint", "find_stair_footprint",
     "fit_contact_plane", "fit_cubic_spline", "interpolate_elevation_angles",
     "interpolate_stance_angles", "leg_forward_kinematics", "locomotion_target",
-    "solve_ccd_ik", "solve_leg_ik", "update_contact_point", "uniform_phases",
+    "solve_ccd_ik", "solve_leg_ik", "synthesise_step", "update_contact_point", "uniform_phases",
 ]
 
 
@@ -293,3 +294,24 @@ def find_stair_footprint(heel, direction, stride: float, nosing_point, into_trea
                                           float(stride), _vec3("nosing_point", nosing_point),
                                           _vec3("into_tread", into_tread), float(foot_length),
                                           float(on_tread_fraction), float(min_crossing_cos))
+
+
+def synthesise_step(analysis, terrain_height: float = 0.0, *, step: Optional[int] = None,
+                    remap_reference_height: bool = False, ik_tolerance: float = 1e-6) -> dict:
+    """One step on flat or sloped ground from a reference gait analysis (A9 + A12).
+
+    ``analysis``: an :func:`asiswalk.analyse_gait` result; ``step``: index into its
+    steps (default: its reference step); ``terrain_height``: h_t in metres (a ramp of
+    angle a: step length * tan(a)). Returns dofs (N, 41), pelvis, swing_ankle,
+    stance_ankle ((N, 3) world), reached ((N, 2) stance, swing), unreached_frames,
+    clamped_frames, max_ankle_error (m). See native/asiswalk/gait/synth_step.hpp.
+    """
+    steps = analysis.steps
+    index = analysis.reference_step if step is None else int(step)
+    if not 0 <= index < len(steps):
+        raise ParameterError(f"step: {index} is not a step of the analysis ({len(steps)} steps)",
+                             parameter="step")
+    dhm = analysis.motion.body._d
+    return _native().synthesise_step(dhm, steps[index], _f64("phases", analysis.phases, 1),
+                                     float(terrain_height), bool(remap_reference_height),
+                                     float(ik_tolerance))
