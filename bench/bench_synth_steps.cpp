@@ -3,7 +3,11 @@
 // block and their sum per synthesised step, against the target of <= 1 ms
 // per step (the paper: 0.41 s per step).
 //
-//   bench_synth_steps [--repeat R] [--walk-points N]
+//   bench_synth_steps [--repeat R] [--walk-points N] [--clip BVH]
+//
+// With a reference clip (default ../shared/data/mocap/dataset-2_walk_normal_001.bvh
+// beside the clone; skipped when absent) it also times synthesise_step (A9 + leg IK
+// for both legs over the step, the DHM pose per frame) on flat ground and a 6 deg ramp.
 //
 // Each block runs R times (default 2000); the median and best microseconds are
 // printed. A7's flat footprint search scans N walk-surface points (default 200 000,
@@ -19,6 +23,10 @@
 #include <string>
 #include <vector>
 
+#include <filesystem>
+
+#include "asiswalk/body/bvh_reader.hpp"
+#include "asiswalk/body/retarget.hpp"
 #include "asiswalk/gait/ccd_ik.hpp"
 #include "asiswalk/gait/contact_plane.hpp"
 #include "asiswalk/gait/elevation_angles.hpp"
@@ -26,6 +34,7 @@
 #include "asiswalk/gait/leg_ik.hpp"
 #include "asiswalk/gait/nosing_avoidance.hpp"
 #include "asiswalk/gait/stance_interpolation.hpp"
+#include "asiswalk/gait/synth_step.hpp"
 #include "asiswalk/gait/terrain_adaptation.hpp"
 
 using namespace asiswalk::gait;
@@ -53,10 +62,13 @@ Timing time_it(int repeat, const std::function<double()>& f) {
 int main(int argc, char** argv) {
   int repeat = 2000;
   std::size_t walk_points = 200000;
+  std::string clip = (std::filesystem::path(__FILE__).parent_path().parent_path().parent_path() /
+                      "shared" / "data" / "mocap" / "dataset-2_walk_normal_001.bvh").string();
   for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--clip") && i + 1 < argc) { clip = argv[++i]; continue; }
     if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--walk-points") && i + 1 < argc) walk_points = std::strtoul(argv[++i], nullptr, 10);
-    else { std::fprintf(stderr, "usage: bench_synth_steps [--repeat R] [--walk-points N]\n"); return 2; }
+    else { std::fprintf(stderr, "usage: bench_synth_steps [--repeat R] [--walk-points N] [--clip BVH]\n"); return 2; }
   }
   const auto ph = uniform_phases(101);
   const std::size_t n = ph.size();
@@ -139,5 +151,21 @@ int main(int argc, char** argv) {
   std::printf("(the two scans of W, once per step each, are listed apart: they grow with |W|;\n"
               " with them the step costs %.2f us at this |W|)\n",
               sum + rows[6].t.median_us + rows[8].t.median_us);
+  if (std::filesystem::exists(clip)) {
+    auto rt = asiswalk::body::retarget(asiswalk::body::read_bvh(clip));
+    auto ga = analyse_gait(rt.body, rt.dofs.data(), rt.frames, rt.frame_time, clip);
+    if (ga.reference_step >= 0) {
+      const auto& step = ga.steps[ga.reference_step];
+      SynthStepOptions ramp;
+      ramp.terrain_height = step.length * std::tan(6.0 * kPi / 180.0);
+      auto tf = time_it(repeat, [&] { return synthesise_step(rt.body, step, ga.phases).dofs[40]; });
+      auto tr = time_it(repeat, [&] { return synthesise_step(rt.body, step, ga.phases, ramp).dofs[40]; });
+      std::printf("synthesise_step (%zu frames), flat:  median %.2f us, best %.2f us\n", ga.phases.size(), tf.median_us, tf.best_us);
+      std::printf("synthesise_step (%zu frames), 6 deg: median %.2f us, best %.2f us\n", ga.phases.size(), tr.median_us, tr.best_us);
+      std::printf("100-step route at the flat figure: %.2f ms (target <= 100 ms)\n", tf.median_us * 100 / 1000.0);
+    }
+  } else {
+    std::printf("(no reference clip at %s: synthesise_step not timed)\n", clip.c_str());
+  }
   return 0;
 }
