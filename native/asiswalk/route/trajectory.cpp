@@ -128,26 +128,28 @@ class ObstacleField {
     // and height bin, keeping their z range: a row is in a sample's band iff one of its
     // points is, as long as the bin is no taller than the band.
     const double bin = std::min(0.5, band_hi - band_lo);
-    struct Key { std::int64_t x, y, z; std::uint32_t k; };
-    std::vector<Key> keys;
+    // Key: 21 bits each of x, y (1 cm) and z (bin) from the box corner, then the index.
+    const double x0 = lo[0] - reach, y0 = lo[1] - reach, z0 = lo[2] + band_lo;
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> keys;
     for (std::size_t k = 0; k < m; ++k) {
       const float* q = &pts[3 * k];
       if (q[0] >= lo[0] - reach && q[0] <= hi[0] + reach && q[1] >= lo[1] - reach &&
-          q[1] <= hi[1] + reach && q[2] >= lo[2] + band_lo && q[2] <= hi[2] + band_hi)
-        keys.push_back({static_cast<std::int64_t>(std::floor(q[0] / 0.01)),
-                        static_cast<std::int64_t>(std::floor(q[1] / 0.01)),
-                        static_cast<std::int64_t>(std::floor(q[2] / bin)), static_cast<std::uint32_t>(k)});
+          q[1] <= hi[1] + reach && q[2] >= lo[2] + band_lo && q[2] <= hi[2] + band_hi) {
+        const auto cell = [](double v, double unit) {
+          return std::min<std::uint64_t>(0x1FFFFF, static_cast<std::uint64_t>(std::max(0.0, v / unit)));
+        };
+        const std::uint64_t key = (cell(q[0] - x0, 0.01) << 42) | (cell(q[1] - y0, 0.01) << 21) | cell(q[2] - z0, bin);
+        keys.emplace_back(key, static_cast<std::uint32_t>(k));
+      }
     }
-    std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
-      return std::tie(a.x, a.y, a.z, a.k) < std::tie(b.x, b.y, b.z, b.k);
-    });
+    std::sort(keys.begin(), keys.end());
     for (std::size_t i = 0; i < keys.size();) {
       std::size_t j = i;
-      const float* first = &pts[3 * keys[i].k];
+      const float* first = &pts[3 * keys[i].second];
       float zmin = first[2], zmax = first[2];
-      for (; j < keys.size() && keys[j].x == keys[i].x && keys[j].y == keys[i].y && keys[j].z == keys[i].z; ++j) {
-        zmin = std::min(zmin, pts[3 * keys[j].k + 2]);
-        zmax = std::max(zmax, pts[3 * keys[j].k + 2]);
+      for (; j < keys.size() && keys[j].first == keys[i].first; ++j) {
+        zmin = std::min(zmin, pts[3 * keys[j].second + 2]);
+        zmax = std::max(zmax, pts[3 * keys[j].second + 2]);
       }
       local_.insert(local_.end(), {first[0], first[1], zmin, zmax});
       i = j;
@@ -215,10 +217,11 @@ class LocalObstacles {
     }
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < l.xy.size(); k += 2) {
-      const double d = std::hypot(x - l.xy[k], y - l.xy[k + 1]);
-      if (d < best) { best = d; ox = l.xy[k]; oy = l.xy[k + 1]; }
+      const double dx = x - l.xy[k], dy = y - l.xy[k + 1];
+      const double d2 = dx * dx + dy * dy;
+      if (d2 < best) { best = d2; ox = l.xy[k]; oy = l.xy[k + 1]; }
     }
-    return best < c_ ? best : std::numeric_limits<double>::infinity();
+    return best < c_ * c_ ? std::sqrt(best) : std::numeric_limits<double>::infinity();
   }
 
  private:
@@ -326,7 +329,7 @@ TrajectoryResult walking_trajectory(const env::NavGraph& g, const std::int32_t* 
   for (double rr : raw.r) r_max = std::max(r_max, rr);
   const ObstacleField field(obstacles, m, raw, r_max + c + 1.0, o.obstacle_band_low_m, o.obstacle_band_high_m);
   LocalObstacles near_samples(field, N, c, 0.3);
-  const double window = 2.0;  // metres of S^O searched around a sample's last nearest point
+  const double window = 1.0;  // metres of S^O searched around a sample's last nearest point
   auto near_of = [&](double px, double py, double s_prev) {
     return nearest_on(raw, px, py, s_prev - window, s_prev + window);
   };
