@@ -188,3 +188,21 @@ def test_synthesise_step_on_a_real_clip_flat_and_ramp(shared_data):
     assert ramp["reached"][:, 1].all()
     with pytest.raises(asiswalk.ParameterError):
         gs.synthesise_step(analysis, step=len(analysis.steps))
+
+
+@pytest.mark.parametrize("call", [
+    lambda: gs.adapt_to_terrain(gs.uniform_phases(11), np.full((11, 3), np.nan), np.ones((11, 3)), 0.1),
+    lambda: gs.adapt_to_terrain(np.linspace(0, 0.9, 11), np.ones((11, 3)), np.ones((11, 3)), 0.1),
+    lambda: gs.interpolate_elevation_angles(gs.uniform_phases(101), np.ones(101), np.ones(101), 1.0,
+                                            1.0, min_search_end=0.7),
+    lambda: gs.avoid_nosings(gs.uniform_phases(11), np.ones(11), np.ones((11, 3)), [[0, 0]]),
+    lambda: gs.fit_cubic_spline([0.0, 0.0, 1.0], [1.0, 2.0, 3.0]),
+    lambda: gs.fit_cubic_spline([0.0, 1.0], [1.0, 2.0])(np.array([np.nan])),
+    lambda: gs.solve_ccd_ik([[0, 0, 0]], [[0, 0, 0]], [-1], [1], [0], [0, 1, 0]),
+    lambda: gs.find_stair_footprint([0, 0, 0], [0, 1, 0], 0.3, [0, 0.3, 0.17], [0, 1, 0], foot_length=0),
+    lambda: gs.locomotion_target(np.zeros((1, 3)), [0, 0, 0]),
+    lambda: gs.fit_contact_plane(np.zeros((3, 3)), [0, 0, np.nan]),
+])
+def test_bad_input_raises_parameter_error(call):
+    with pytest.raises(asiswalk.ParameterError):
+        call()
