@@ -15,6 +15,7 @@ from .errors import AsiswalkError
 # command name -> module under asiswalk.core.commands
 COMMANDS = {
     "info": "info",
+    "model": "model",
     "route": "route",
 }
 

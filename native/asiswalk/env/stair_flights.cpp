@@ -195,13 +195,27 @@ StairFlightsResult detect_stair_flights(const float* points, std::size_t count,
         hi = std::max(hi, w);
       }
       // Edge positions: the median of the enlarged W_{m,n}'s points within 1.5 cm of the
-      // boundary's extreme (the riser's top, or foot, points): the hull vertex alone is
+      // front (back) extreme, over the middle of the width only: the side walls' feet,
+      // added near the corners, run past the nosing, and the hull vertex alone would be
       // the outermost of the noise.
-      std::vector<double> fu, bu;
+      // The riser's points form a tight cluster (range noise only) at the extreme; voxels
+      // straddling the nosing sit a little inside it, so the window is narrow and starts at
+      // a low percentile rather than at the single outermost point.
+      const double margin = std::min(0.15, 0.25 * (hi - lo));
+      std::vector<double> cu;
       for (std::int32_t i : b.points) {
-        double u = U(points[3 * i], points[3 * i + 1]);
-        if (u < umin + 0.015) fu.push_back(u);
-        if (u > umax - 0.015) bu.push_back(u);
+        double w = Wc(points[3 * i], points[3 * i + 1]);
+        if (w < lo + margin || w > hi - margin) continue;
+        cu.push_back(U(points[3 * i], points[3 * i + 1]));
+      }
+      std::vector<double> fu, bu;
+      if (!cu.empty()) {
+        std::vector<double> tmp = cu;
+        const double cmin = percentile(tmp, 0.01), cmax = percentile(tmp, 0.99);
+        for (double u : cu) {
+          if (u >= cmin - 0.004 && u < cmin + 0.004) fu.push_back(u);
+          if (u <= cmax + 0.004 && u > cmax - 0.004) bu.push_back(u);
+        }
       }
       front.push_back(fu.empty() ? umin : median_of(fu));
       back.push_back(bu.empty() ? umax : median_of(bu));

@@ -19,6 +19,8 @@ void validate(const TreadBoundaryOptions& o) {
     bad("max_height_offset", "must be in (0, 1] m");
   if (!(o.rdp_tolerance >= 0 && o.rdp_tolerance <= 1)) bad("rdp_tolerance", "must be in [0, 1] m");
   if (o.iterations < 1 || o.iterations > 10) bad("iterations", "must be in [1, 10]");
+  if (!(o.edge_sample_spacing >= 0 && o.edge_sample_spacing <= 1))
+    bad("edge_sample_spacing", "must be in [0, 1] m");
 }
 
 std::vector<std::int32_t> convex_hull_xy(const float* xyz, const std::vector<std::int32_t>& idx) {
@@ -121,13 +123,25 @@ TreadBoundary tread_boundary(const float* q, std::size_t count, const KdIndex<3>
   for (int it = 0; it < o.iterations; ++it) {
     std::vector<std::int32_t> hull = convex_hull_xy(q, w);  // H_{m,n}
     std::vector<std::int32_t> added;
-    for (std::int32_t v : hull) {
-      float p[3] = {q[3 * v], q[3 * v + 1], out.height};
+    auto search = [&](float x, float y) {
+      float p[3] = {x, y, out.height};
       index.knn(p, std::size_t(o.neighbours), nbr, dist);  // N_k
       for (std::size_t s = 0; s < nbr.size(); ++s) {
         if (dist[s] > o.max_neighbour_distance) break;
         std::int32_t u = std::int32_t(nbr[s]);
         if (std::abs(q[3 * u + 2] - out.height) <= o.max_height_offset) added.push_back(u);
+      }
+    };
+    for (std::size_t h = 0; h < hull.size(); ++h) {
+      const float* a = q + 3 * hull[h];
+      const float* b = q + 3 * hull[(h + 1) % hull.size()];
+      search(a[0], a[1]);
+      if (o.edge_sample_spacing <= 0 || hull.size() < 2) continue;
+      const float len = std::hypot(b[0] - a[0], b[1] - a[1]);
+      const int steps = int(len / o.edge_sample_spacing);
+      for (int s = 1; s < steps; ++s) {
+        float t = float(s) / float(steps);
+        search(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]));
       }
     }
     std::size_t before = w.size();

@@ -3,7 +3,9 @@
 // tread's edges, so W_{m,n} misses the points along the real boundary; hence:
 //   1. H_{m,n} = convex hull (in plan) of W_{m,n};
 //   2. the kd-tree neighbours N_k in Q of each hull vertex p_k are added to W_{m,n}
-//      (only those near the tread's height: a riser's top, a wall's foot);
+//      (only those near the tread's height: a riser's top, a wall's foot); by default
+//      also from points spaced along the hull's edges, since a straight edge has
+//      vertices only at its ends (edge_sample_spacing = 0 gives the literal form);
 //   3. B_{m,n} = convex hull of the enlarged W_{m,n};
 //   4. Ramer–Douglas–Peucker reduces B_{m,n}'s vertices.
 #include <cstdint>
@@ -20,6 +22,11 @@ struct TreadBoundaryOptions {
                                         // height (no points of the next tread); (0, 1]
   float rdp_tolerance = 0.005f;         // m, RDP tolerance; [0, 1]
   int iterations = 1;                   // rounds of steps 1-3 (the paper: 1); [1, 10]
+  float edge_sample_spacing = 0.03f;    // m: also search from points this far apart along
+                                        // each hull edge, not only from its vertices, so a
+                                        // long straight nosing is found along its whole
+                                        // length; 0 = vertices only (the paper's literal
+                                        // step 2); [0, 1]
 };
 
 struct TreadBoundary {
