@@ -107,6 +107,9 @@ def main():
     argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
     parser = argparse.ArgumentParser(prog="bench_bake.py")
     parser.add_argument("--frames", type=int, default=10_000)
+    parser.add_argument("--peer-frames", type=int, default=0,
+                        help="time keyframe_insert on only the first N frames (0: all) and "
+                             "give its rate; it grows worse than linearly with the frames")
     args = parser.parse_args(argv)
     bpy.ops.wm.read_factory_settings(use_empty=True)
     try:
@@ -116,8 +119,9 @@ def main():
     rig = make_rig()
     frames = np.arange(1, args.frames + 1, dtype=np.float64)
     data = channels(args.frames)
-    print("Blender %s; %d frames x 41 channels = %d keys"
-          % (bpy.app.version_string, args.frames, 41 * args.frames), flush=True)
+    print("Blender %s; %d frames x 41 channels = %d keys; load average %.1f on %d cores"
+          % (bpy.app.version_string, args.frames, 41 * args.frames, os.getloadavg()[0],
+             os.cpu_count()), flush=True)
 
     start = time.perf_counter()
     bulk = bake_bulk(rig, frames, data)
@@ -125,14 +129,18 @@ def main():
     print("asiswalk BakeAction (keyframe_points.add + foreach_set): %.3f s (%.1f M keys/s)"
           % (bulk_s, 41 * args.frames / bulk_s / 1e6), flush=True)
 
+    peer_n = args.peer_frames if 0 < args.peer_frames < args.frames else args.frames
     start = time.perf_counter()
-    inserted = bake_keyframe_insert(rig, frames, data)
+    inserted = bake_keyframe_insert(rig, frames[:peer_n],
+                                    [(p, g, v[:peer_n]) for p, g, v in data])
     insert_s = time.perf_counter() - start
-    print("keyframe_insert per frame and property: %.2f s (%.3f M keys/s)"
-          % (insert_s, 41 * args.frames / insert_s / 1e6), flush=True)
-    print("BakeAction is %.0fx faster" % (insert_s / bulk_s))
+    print("keyframe_insert per frame and property: %.2f s for %d frames (%.3f M keys/s)%s"
+          % (insert_s, peer_n, 41 * peer_n / insert_s / 1e6,
+             "" if peer_n == args.frames else "; the first %d frames only" % peer_n), flush=True)
+    print("BakeAction is %.0fx faster%s" % (insert_s * args.frames / peer_n / bulk_s,
+                                           "" if peer_n == args.frames else " (by rate)"))
 
-    check = np.linspace(1, args.frames, 7).round()
+    check = np.linspace(1, peer_n, 7).round()
     difference = np.abs(sample(rig, bulk, check) - sample(rig, inserted, check)).max()
     print("same pose at %d sampled frames: max difference %.2e" % (len(check), difference))
     sys.stdout.flush()
