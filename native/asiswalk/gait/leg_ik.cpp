@@ -113,4 +113,29 @@ LegIkResult solve_leg_ik(const Eigen::Vector3d& hip, const Eigen::Matrix3d& pelv
   return r;
 }
 
+AnkleElevationResult ankle_dorsiflexion_for_elevation(const Eigen::Matrix3d& shank,
+                                                      double elevation, double hint) {
+  check_pelvis(shank);  // same test: a rotation matrix
+  require_finite(elevation, "elevation");
+  require_finite(hint, "hint");
+  const double a = shank(2, 1), b = shank(2, 2), c = -std::cos(elevation);
+  const double rho = std::hypot(a, b), phi0 = std::atan2(b, a);
+  AnkleElevationResult r;
+  double d;
+  if (rho < 1e-12) {  // shank horizontal along x: every d gives the same theta_E
+    d = hint;
+  } else {
+    const double ratio = c / rho;
+    r.reached = std::abs(ratio) <= 1.0 + 1e-12;
+    const double w = std::acos(std::clamp(ratio, -1.0, 1.0));
+    const double d1 = hint + wrap(phi0 + w - hint), d2 = hint + wrap(phi0 - w - hint);
+    d = std::abs(d1 - hint) <= std::abs(d2 - hint) ? d1 : d2;
+  }
+  r.dorsiflexion = d;
+  const Eigen::Vector3d y = std::cos(d) * shank.col(1) + std::sin(d) * shank.col(2);
+  r.elevation = std::acos(std::clamp(-y.z(), -1.0, 1.0));
+  if (rho < 1e-12) r.reached = std::abs(r.elevation - elevation) < 1e-9;
+  return r;
+}
+
 }  // namespace asiswalk::gait

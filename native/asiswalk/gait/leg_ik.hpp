@@ -76,4 +76,22 @@ LegIkResult solve_leg_ik(const Eigen::Vector3d& hip, const Eigen::Matrix3d& pelv
                          const Eigen::Vector3d& target_ankle, double hip_internal_rotation,
                          const LegGeometry& geometry, const LegIkOptions& options = {});
 
+// A10 -> A12: the ankle dorsiflexion that gives the foot a wanted elevation angle.
+// Elevation angle theta_E (§4.3.4, Fig. 11a; as gait_analysis.hpp): angle between the
+// sole vector toe -> heel and the vertical +z, radians; pi/2 = sole horizontal, less =
+// heel raised, more = toes raised. The foot frame is shank * Rx(d) * Ry(inversion)
+// (body/dhm.hpp: dorsiflexion about x, +: toes up), and the sole runs along the foot's
+// +y, so inversion does not change theta_E. Solves cos(d) S_y.z + sin(d) S_z.z =
+// -cos(theta_E) for d, taking the root nearest `hint` (radians, e.g. the reference's
+// dorsiflexion). When no d reaches theta_E (the shank too tilted) the nearest
+// achievable angle is used and reached = false.
+struct AnkleElevationResult {
+  double dorsiflexion = 0.0;  // radians
+  double elevation = 0.0;     // radians, achieved theta_E
+  bool reached = false;
+};
+
+AnkleElevationResult ankle_dorsiflexion_for_elevation(const Eigen::Matrix3d& shank,
+                                                      double elevation, double hint = 0.0);
+
 }  // namespace asiswalk::gait

@@ -240,3 +240,24 @@ TEST_CASE("CCD IK rejects bad input") {
   o.tolerance = 0.0;
   CHECK_THROWS_AS(solve_ccd_ik(c, q0, Eigen::Vector3d(0, 0.5, 0), o), ParameterError);
 }
+
+TEST_CASE("A10 -> A12: ankle dorsiflexion for an elevation angle, round trip and the DHM's feet") {
+  for (double f : {-0.4, 0.0, 0.3, 0.9}) {
+    for (double k : {0.0, 0.5, 1.2}) {
+      const Eigen::Matrix3d shank = pelvis_frame(0.4, 0.05, 0.1) *
+                                    Eigen::AngleAxisd(f - k, Eigen::Vector3d::UnitX()).toRotationMatrix();
+      for (double d : {-0.6, -0.1, 0.0, 0.25}) {
+        const Eigen::Vector3d y = std::cos(d) * shank.col(1) + std::sin(d) * shank.col(2);
+        const double elev = std::acos(-y.z());
+        auto r = ankle_dorsiflexion_for_elevation(shank, elev, d + 0.05);
+        CHECK(r.reached);
+        CHECK(r.dorsiflexion == doctest::Approx(d).epsilon(1e-9));
+        CHECK(r.elevation == doctest::Approx(elev).epsilon(1e-9));
+      }
+    }
+  }
+  // vertical shank: dorsiflexion d tilts the sole by d, theta_E = pi/2 + d
+  auto flat = ankle_dorsiflexion_for_elevation(Eigen::Matrix3d::Identity(), kPi / 2 + 0.2, 0.0);
+  CHECK(flat.dorsiflexion == doctest::Approx(0.2).epsilon(1e-12));
+  CHECK_THROWS_AS(ankle_dorsiflexion_for_elevation(Eigen::Matrix3d::Identity(), NAN), ParameterError);
+}

@@ -13,6 +13,7 @@
 #include "asiswalk/gait/gait_analysis.hpp"
 #include "asiswalk/gait/synth_common.hpp"
 #include "asiswalk/gait/synth_step.hpp"
+#include <Eigen/Geometry>
 #include "test_support.hpp"
 
 using namespace asiswalk;
@@ -134,4 +135,37 @@ TEST_CASE("synthesise_step rejects bad input") {
   SynthStepOptions o;
   o.terrain_height = NAN;
   CHECK_THROWS_AS(synthesise_step(dhm, empty, ph, o), ParameterError);
+}
+
+TEST_CASE("ankle_dorsiflexion_for_elevation matches the DHM's own foot (heel, toe tip)") {
+  body::Dhm dhm = body::dhm_from_stature(1.7);
+  std::vector<double> q(body::kDhmDofCount, 0.0);
+  q[2] = 0.95;
+  const int knee = body::dof_index("knee_r_flexion"), hip = body::dof_index("hip_r_flexion");
+  const int dorsi = body::dof_index("ankle_r_dorsiflexion"), inv = body::dof_index("ankle_r_inversion");
+  double joints[body::kDhmJointCount * 3], rots[body::kDhmJointCount * 4];
+  std::vector<double> feet(dhm.foot_points.size() * 3);
+  int heel = -1, toe = -1;
+  for (std::size_t i = 0; i < dhm.foot_points.size(); ++i) {
+    if (dhm.foot_points[i].name == "heel_r") heel = static_cast<int>(i);
+    if (dhm.foot_points[i].name == "toe_r") toe = static_cast<int>(i);
+  }
+  REQUIRE(heel >= 0);
+  REQUIRE(toe >= 0);
+  for (double h : {-10.0, 20.0}) {
+    for (double k : {5.0, 40.0}) {
+      for (double d : {-20.0, 0.0, 12.0}) {
+        q[hip] = h; q[knee] = k; q[dorsi] = d; q[inv] = 7.0;
+        body::dhm_pose(dhm, q.data(), joints, rots, feet.data());
+        const Eigen::Vector3d sole(feet[3 * heel] - feet[3 * toe], feet[3 * heel + 1] - feet[3 * toe + 1],
+                                   feet[3 * heel + 2] - feet[3 * toe + 2]);
+        const double elev = std::acos(sole.normalized().z());
+        const double* kq = &rots[body::kKneeR * 4];
+        const Eigen::Matrix3d shank = Eigen::Quaterniond(kq[0], kq[1], kq[2], kq[3]).toRotationMatrix();
+        auto r = ankle_dorsiflexion_for_elevation(shank, elev, 0.0);
+        CHECK(r.reached);
+        CHECK(rad_to_deg(r.dorsiflexion) == doctest::Approx(d).epsilon(1e-7));
+      }
+    }
+  }
 }
