@@ -129,7 +129,6 @@ GaitAnalysisResult analyse_gait(const body::Dhm& dhm, const double* dofs, std::i
 
   auto horiz = [](const Vector3d& v) { return std::hypot(v.x(), v.y()); };
   // Strides: consecutive heel strikes of one foot with one of the other foot between.
-  double sum_len = 0, sum_time = 0, sum_ds = 0;
   for (int s = 0; s < 2; ++s) {
     const auto& hs = r.heel_strikes[s];
     for (std::size_t i = 0; i + 1 < hs.size(); ++i) {
@@ -149,7 +148,6 @@ GaitAnalysisResult analyse_gait(const body::Dhm& dhm, const double* dofs, std::i
         both += r.contact[static_cast<std::size_t>(f) * 2] && r.contact[static_cast<std::size_t>(f) * 2 + 1];
       st.double_support = static_cast<double>(both) / static_cast<double>(b - a);
       r.strides.push_back(st);
-      sum_len += st.length, sum_time += st.duration, sum_ds += st.double_support;
     }
   }
   std::sort(r.strides.begin(), r.strides.end(),
@@ -165,7 +163,6 @@ GaitAnalysisResult analyse_gait(const body::Dhm& dhm, const double* dofs, std::i
     double p = dof_rows[(f - 1) * kDhmDofCount + 3];
     h += 360.0 * std::round((p - h) / 360.0);
   }
-  double sum_step_time = 0;
   for (int a = 0; a < 2; ++a) {
     int b = 1 - a;
     for (std::int64_t h0 : r.heel_strikes[a]) {
@@ -231,7 +228,6 @@ GaitAnalysisResult analyse_gait(const body::Dhm& dhm, const double* dofs, std::i
       }
       st.initial_posture.assign(st.dofs.end() - kDhmDofCount, st.dofs.end());
       st.length = st.swing_heel[static_cast<std::size_t>(N - 1) * 3 + 1] - st.stance_heel[1];
-      sum_step_time += dur;
       r.steps.push_back(std::move(st));
     }
   }
@@ -253,14 +249,20 @@ GaitAnalysisResult analyse_gait(const body::Dhm& dhm, const double* dofs, std::i
       if (score < best) best = score, r.reference_step = static_cast<int>(i);
     }
   }
+  // Medians: robust to the start and stop strides of clips such as "start, walk, stop".
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  r.cadence = 60.0 / (sum_step_time / static_cast<double>(r.steps.size()));
+  {
+    std::vector<double> st;
+    for (const GaitStep& x : r.steps) st.push_back(x.duration);
+    r.cadence = 60.0 / percentile(st, 0.5);
+  }
   if (!r.strides.empty()) {
-    double n = static_cast<double>(r.strides.size());
-    r.stride_length = sum_len / n;
-    r.stride_time = sum_time / n;
+    std::vector<double> len, dur, ds;
+    for (const GaitStride& x : r.strides) len.push_back(x.length), dur.push_back(x.duration), ds.push_back(x.double_support);
+    r.stride_length = percentile(len, 0.5);
+    r.stride_time = percentile(dur, 0.5);
     r.speed = r.stride_length / r.stride_time;
-    r.double_support = sum_ds / n;
+    r.double_support = percentile(ds, 0.5);
   } else {
     r.stride_length = r.stride_time = r.speed = r.double_support = nan;
   }

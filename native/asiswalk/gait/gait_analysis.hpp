@@ -81,11 +81,12 @@ struct GaitAnalysisResult {
   std::vector<GaitStride> strides;
   std::vector<GaitStep> steps;
   int reference_step = -1;     // the most typical step (nearest the median duration and length)
-  double stride_length = 0;    // m, mean over strides (NaN if no stride)
+  // Medians over the strides (robust to start/stop strides); NaN if there is no stride.
+  double stride_length = 0;    // m
   double stride_time = 0;      // s
-  double cadence = 0;          // steps per minute (60 / mean step time)
+  double cadence = 0;          // steps per minute: 60 / median step time
   double speed = 0;            // m/s, stride length / stride time
-  double double_support = 0;   // fraction of the stride, mean
+  double double_support = 0;   // fraction of the stride
   std::vector<double> phases;  // phase_samples values 0 .. 1
 };
 
