@@ -125,3 +125,14 @@ def test_saved_and_reopened_blend_scrubs_the_same(tmp_path):
     assert obj.animation_data.action.name == "asiswalk_walk"
     assert rig.animation_data.action.name == "asiswalk_walk.001"
     check_scrubbing(obj, rig)
+
+
+def test_custom_property_curve_for_contact_states():
+    obj = make_empty()
+    obj["contact_left"] = 0.0
+    contact = (np.arange(40) // 10) % 2                       # 10 frames on, 10 off
+    action_compat.BakeAction(obj).write_curve('["contact_left"]', 0, np.arange(1, 41),
+                                              contact, interpolation="CONSTANT")
+    for f in (1, 10, 11, 20, 21, 35):
+        bpy.context.scene.frame_set(f)
+        assert obj["contact_left"] == float(contact[f - 1])
