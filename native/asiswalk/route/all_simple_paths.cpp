@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <string>
 
 #include "asiswalk/error.hpp"
@@ -51,6 +52,24 @@ PathsResult all_simple_paths(const env::NavGraph& g, const AllowedGraph& a, std:
   }
   const detail::JunctionGraph jg = detail::build_junction_graph(g, a, s, t, opt.preference);
   const std::int32_t J = static_cast<std::int32_t>(jg.junction_node.size());
+  // Out-edges of each junction tried nearest-to-goal first (the set of paths is the same;
+  // a bounded search then finds good paths early). Ties by edge id: deterministic.
+  std::vector<std::int32_t> order(jg.to.size());
+  {
+    const float* goal = &g.node_position[3 * t];
+    std::vector<double> d(J);
+    for (std::int32_t j = 0; j < J; ++j) {
+      const float* p = &g.node_position[3 * jg.junction_node[j]];
+      d[j] = std::hypot(p[0] - goal[0], p[1] - goal[1], p[2] - goal[2]);
+    }
+    for (std::size_t e = 0; e < order.size(); ++e) order[e] = static_cast<std::int32_t>(e);
+    for (std::int32_t j = 0; j < J; ++j)
+      std::sort(order.begin() + jg.indptr[j], order.begin() + jg.indptr[j + 1],
+                [&](std::int32_t a, std::int32_t b) {
+                  const double da = d[jg.to[a]] + jg.length[a], db = d[jg.to[b]] + jg.length[b];
+                  return da != db ? da < db : a < b;
+                });
+  }
   std::vector<std::uint8_t> on_path(J, 0);
   struct Frame { std::int32_t node, cursor; };
   std::vector<Frame> frames{{jg.source, jg.indptr[jg.source]}};
@@ -73,7 +92,7 @@ PathsResult all_simple_paths(const env::NavGraph& g, const AllowedGraph& a, std:
       }
       continue;
     }
-    const std::int32_t e = f.cursor++;
+    const std::int32_t e = order[f.cursor++];
     const std::int32_t w = jg.to[e];
     if (on_path[w]) continue;
     if ((++steps & 4095) == 0) {
