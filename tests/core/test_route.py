@@ -121,6 +121,10 @@ def test_beta_flips_the_choice_between_narrow_short_and_wide_long():
     assert short.alternatives[0].cost[1] == pytest.approx(0.0, abs=1e-6)
     # n(0.4) = (1.5 - 0.4) / 1.2 on the narrow route's inner nodes.
     assert short.narrow_length_m == pytest.approx(9.5 * 1.1 / 1.2, rel=1e-3)
+    # What a viewer draws: the node centres of each ranked path.
+    pts = short.paths[1].points(g)
+    assert pts.shape == (len(short.alternatives[0].nodes), 3)
+    np.testing.assert_allclose(pts[len(pts) // 2], [5, 4, 0], atol=0.5)
     wide = asiswalk.find_route(g, (0, 0, 0), (10, 0, 0), {"beta": (0.3, 1.0), "with_trajectory": False})
     assert top in wide.path and narrow[5] not in wide.path
     # The same choice by A* (no enumeration).

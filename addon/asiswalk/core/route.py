@@ -112,6 +112,13 @@ class RoutePath:
     narrow_length_m: float             # N_i
     weighted_cost: float               # β1 L + β2 N + 1e-6 L (what the choice minimises)
 
+    def points(self, model) -> np.ndarray:
+        """(n, 3) float32 node centres t(v) of the path in ``model`` (an EnvironmentModel, a
+        NavGraph-like object or a dict of arrays): what a viewer draws as the path's curve."""
+        graph = getattr(model, "nav_graph", model)
+        pos = graph["node_position"] if isinstance(graph, dict) else graph.node_position
+        return np.asarray(pos, np.float32)[np.asarray(self.nodes, np.int64)]
+
     def to_json(self) -> dict:
         return {"nodes": [int(v) for v in self.nodes], "cost": [float(c) for c in self.cost],
                 "length_m": self.length_m, "narrow_length_m": self.narrow_length_m,
