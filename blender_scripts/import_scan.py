@@ -3,7 +3,7 @@
     blender -b --factory-startup -P blender_scripts/import_scan.py -- \
         --scan FILE [FILE ...] --out scene.blend [--render preview.png] \
         [--units auto|m|ft|us-ft] [--origin auto|none|X,Y,Z] [--radius M] \
-        [--resolution WxH] [--name NAME] [--overwrite]
+        [--resolution WxH] [--cutaway M] [--name NAME] [--overwrite]
 
 Several FILEs are registered scans of one site and merge into one point cloud
 object. The .blend holds an empty scene with that object (vertex-only mesh with
@@ -54,6 +54,9 @@ def parse_args(argv):
     p.add_argument("--radius", type=float, default=0.01,
                    help="radius of the displayed points in the .blend, metres (default 0.01)")
     p.add_argument("--resolution", default="960x540", help="preview size WxH (default 960x540)")
+    p.add_argument("--cutaway", type=float, metavar="M",
+                   help="preview only what is less than M metres above the local floor "
+                        "(walls cut away so floors, ramps and stairs show)")
     p.add_argument("--name", help="object name (default: the first file's name)")
     p.add_argument("--overwrite", action="store_true", help="replace existing outputs")
     args = p.parse_args(argv)
@@ -66,6 +69,8 @@ def parse_args(argv):
         raise Failure(EXIT_USAGE, "--resolution: expected WxH with 16..8192 pixels, got %r"
                       % args.resolution)
     args.resolution_value = (w, h)
+    if args.cutaway is not None and not args.cutaway > 0:
+        raise Failure(EXIT_USAGE, "--cutaway: must be > 0 metres, got %r" % args.cutaway)
     if not args.radius > 0:
         raise Failure(EXIT_USAGE, "--radius: must be > 0 metres, got %r" % args.radius)
     return args
@@ -156,7 +161,8 @@ def run(argv):
     render_error = None
     if png:
         try:
-            preview.render_preview(scene, obj, png, resolution=args.resolution_value)
+            preview.render_preview(scene, obj, png, resolution=args.resolution_value,
+                                   cutaway_height=args.cutaway)
         except (RuntimeError, ValueError) as exc:
             render_error = str(exc).strip().splitlines()[-1] if str(exc).strip() else repr(exc)
         else:

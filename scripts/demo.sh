@@ -26,7 +26,7 @@ start=$(date +%s)
 LOG="$OUT/sample_scan.log"   # Blender's own chatter (GL/EGL notes) goes here
 if ! "$BLENDER" -b --factory-startup -P "$ROOT/blender_scripts/import_scan.py" -- \
     --scan "$SCAN" --out "$OUT/sample_scan.blend" --render "$OUT/sample_scan_preview.png" \
-    --overwrite > "$LOG" 2>&1; then
+    --cutaway 0.6 --overwrite > "$LOG" 2>&1; then
   grep '^import_scan: error' "$LOG" >&2 || tail -n 20 "$LOG" >&2
   echo "demo: error: the headless import failed (full log: $LOG)" >&2
   exit 1

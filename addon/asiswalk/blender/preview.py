@@ -40,6 +40,19 @@ def subsample(n, max_points):
     return np.linspace(0, n - 1, max_points).astype(np.int64)
 
 
+def cutaway(positions, height, cell=0.5):
+    """Indices of the points less than ``height`` metres above the lowest point of their
+    ``cell`` x ``cell`` m column: floors, ramps and stairs with low wall stubs, so a
+    building's walk surfaces are not hidden behind its walls."""
+    ij = np.floor(positions[:, :2] / cell).astype(np.int64)
+    ij -= ij.min(axis=0)
+    key = ij[:, 0] * (int(ij[:, 1].max()) + 1) + ij[:, 1]
+    _, column = np.unique(key, return_inverse=True)
+    floor = np.full(column.max() + 1, np.inf)
+    np.minimum.at(floor, column, positions[:, 2])
+    return np.nonzero(positions[:, 2] - floor[column] < height)[0]
+
+
 def octahedra_mesh(name, centres, colors_srgb, radius):
     """A mesh with an octahedron of ``radius`` metres around each of ``centres`` (M,3)
     coloured by ``colors_srgb`` (M,3) floats in [0,1] (point attribute ``preview_color``)."""
@@ -96,9 +109,11 @@ def frame_camera(scene, points, resolution, view_direction=(-0.45, -0.8, 1.6), m
 
 
 def render_preview(scene, scan_object, filepath, resolution=(960, 540), max_points=400_000,
-                   point_radius=None):
+                   point_radius=None, cutaway_height=None):
     """Renders ``scan_object``'s points to the PNG ``filepath`` with Workbench: coloured
-    by the scan's ``color`` attribute when it has one, else by height. Adds a camera
+    by the scan's ``color`` attribute when it has one, else by height; with
+    ``cutaway_height`` (metres) only the points that low above the local floor (see
+    ``cutaway``; the camera still frames the whole scan). Adds a camera
     (kept, as scene.camera) and a world colour; the temporary points mesh is removed.
     Returns the camera object."""
     mesh = scan_object.data
@@ -117,9 +132,15 @@ def render_preview(scene, scan_object, filepath, resolution=(960, 540), max_poin
         color.data.foreach_get("color_srgb", rgba)
         colors = rgba.reshape(n, 4)[pick, :3]
     else:
-        colors = height_colors(world)
+        colors = None
 
     cam = frame_camera(scene, world, resolution)
+    if cutaway_height is not None:
+        keep = cutaway(world, cutaway_height)
+        world = world[keep]
+        colors = None if colors is None else colors[keep]
+    if colors is None:
+        colors = height_colors(world)     # over the height range of what is drawn
     if point_radius is None:
         # about two pixels across, so sparse or large scenes still show every point
         point_radius = cam.data.ortho_scale / resolution[0]
