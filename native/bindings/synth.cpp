@@ -307,6 +307,22 @@ void bind_synth(py::module_& m) {
   }, py::arg("hips"), py::arg("pelvis"), py::arg("angles"), py::arg("thigh_length"),
      py::arg("shank_length"), py::arg("side"), "Forward kinematics of the leg model of solve_leg_ik.");
 
+  m.def("ankle_dorsiflexion_for_elevation", [](py::handle shank, double elevation, double hint) {
+    std::size_t nr = 0;
+    auto v = rows(shank, 3, "shank", &nr);
+    if (nr != 3) throw ParameterError("shank", "expected shape (3, 3)");
+    Eigen::Matrix3d S;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) S(a, b) = v[3 * a + b];
+    auto r = ankle_dorsiflexion_for_elevation(S, elevation, hint);
+    py::dict d;
+    d["dorsiflexion"] = r.dorsiflexion;
+    d["elevation"] = r.elevation;
+    d["reached"] = r.reached;
+    return d;
+  }, py::arg("shank"), py::arg("elevation"), py::arg("hint") = 0.0,
+     "A10->A12: ankle dorsiflexion (radians) giving the foot the elevation angle (radians).");
+
   // --- A8 CCD IK -------------------------------------------------------------
   m.def("solve_ccd_ik", [](py::handle offsets, py::handle axes, py::handle min_angles,
                            py::handle max_angles, py::handle initial_angles, Vec3 target,

@@ -206,3 +206,11 @@ def test_synthesise_step_on_a_real_clip_flat_and_ramp(shared_data):
 def test_bad_input_raises_parameter_error(call):
     with pytest.raises(asiswalk.ParameterError):
         call()
+
+
+def test_ankle_dorsiflexion_for_elevation_vertical_shank():
+    r = gs.ankle_dorsiflexion_for_elevation(np.eye(3), math.pi / 2 + 0.2)
+    assert r["reached"]
+    assert r["dorsiflexion"] == pytest.approx(0.2, abs=1e-12)
+    with pytest.raises(asiswalk.ParameterError):
+        gs.ankle_dorsiflexion_for_elevation(2 * np.eye(3), 1.0)

@@ -19,6 +19,7 @@ interpolate_elevation_angles A10   stance/swing foot elevation angles by cubic s
 avoid_nosings              A11     swing ankle height z''_A clear of stair nosings
 solve_leg_ik               A12     analytic leg IK (hip 3 DOF + knee) per frame
 leg_forward_kinematics     A12     the same leg model forwards
+ankle_dorsiflexion_for_elevation   A10->A12: ankle angle giving a foot elevation angle
 fit_contact_plane          A12     least-squares local terrain plane P
 update_contact_point       A12     heel-to-toe transition: p_c = toe below P
 fit_cubic_spline                   natural / clamped cubic spline (CubicSpline, callable)
@@ -39,7 +40,7 @@ import numpy as np
 from .errors import ParameterError
 
 __all__ = [
-    "adapt_to_terrain", "avoid_nosings", "find_flat_footprint", "find_stair_footprint",
+    "adapt_to_terrain", "ankle_dorsiflexion_for_elevation", "avoid_nosings", "find_flat_footprint", "find_stair_footprint",
     "fit_contact_plane", "fit_cubic_spline", "interpolate_elevation_angles",
     "interpolate_stance_angles", "leg_forward_kinematics", "locomotion_target",
     "solve_ccd_ik", "solve_leg_ik", "synthesise_step", "update_contact_point", "uniform_phases",
@@ -232,6 +233,16 @@ def leg_forward_kinematics(hips, pelvis, angles, thigh_length: float, shank_leng
     return _native().leg_forward_kinematics(_frames("hips", hips, n, 3),
                                             _frames("pelvis", pelvis, n, 9), a,
                                             float(thigh_length), float(shank_length), str(side))
+
+
+def ankle_dorsiflexion_for_elevation(shank, elevation: float, hint: float = 0.0) -> dict:
+    """A10 -> A12: dorsiflexion (radians) that gives the foot the elevation angle (radians).
+
+    shank: (3, 3) world rotation of the shank (columns x, y, z); the root nearest ``hint``
+    is taken. Returns dorsiflexion, elevation (achieved), reached.
+    """
+    return _native().ankle_dorsiflexion_for_elevation(_f64("shank", shank, cols=3),
+                                                      float(elevation), float(hint))
 
 
 def solve_ccd_ik(offsets, axes, min_angles, max_angles, initial_angles, target, *,
