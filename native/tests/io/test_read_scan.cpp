@@ -38,10 +38,19 @@ FormatError format_error_of(const std::string& data, const std::string& name) {
   throw;  // unreachable
 }
 
+// A per-process scratch folder, removed when the tests end.
+struct TempDir {
+  fs::path path = fs::temp_directory_path() / ("asiswalk_io_test_" + std::to_string(::getpid()));
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
 fs::path temp_dir() {
-  auto d = fs::temp_directory_path() / ("asiswalk_io_test_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
+  static TempDir dir;
+  fs::create_directories(dir.path);
+  return dir.path;
 }
 
 std::string write_file(const std::string& name, const std::string& data) {
