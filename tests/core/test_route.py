@@ -72,7 +72,7 @@ def test_corridor_with_corner_and_bin_keeps_clearance_and_is_smooth():
     r = asiswalk.find_route(g, (0.05, 0.1, 0.0), (8.0, 5.95, 0.2), obstacle_points=obs)
     assert r.start_node == a and r.goal_node == e
     assert r.path[0] == a and r.path[-1] == e and corner in r.path
-    assert r.path_count == 1 and not r.bound_hit
+    assert r.path_count == 1 and not r.bound_hit and r.bound is None
     assert r.path_length_m == pytest.approx(14.0, abs=1e-4)
     assert r.cost[0] == pytest.approx(1.0) and 0.0 < r.cost[1] < 1.0
     n = r.positions.shape[0]
@@ -266,7 +266,7 @@ def test_dfs_bound_is_reported_and_auto_falls_back_to_astar():
     assert info["path_count"] == 40 and info["bound_hit"] and info["count_bound_hit"]
     r = asiswalk.find_route(g, (0, 0, 0), (5, 5, 0), {"max_paths": 40, "k_alternatives": 2,
                                                       "with_trajectory": False})
-    assert r.bound_hit and r.method == "astar" and r.path_count == 40
+    assert r.bound_hit and r.method == "astar" and r.path_count == 40 and r.bound == "max_paths"
     assert r.path_length_m == pytest.approx(10.0) and len(r.alternatives) == 2
     # 4x4 corner to corner has 184 simple paths (OEIS A007764).
     paths, info = route_paths(grid(4), 0, 15, {})

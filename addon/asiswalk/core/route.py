@@ -150,6 +150,7 @@ class Route:
     heading_deg: np.ndarray = field(default_factory=lambda: np.zeros(0, np.float32))
     surface_height: np.ndarray = field(default_factory=lambda: np.zeros(0, np.float32))
     initial_points: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), np.float32))
+    bound: Optional[str] = None        # which DFS bound stopped it: "max_paths", "time_limit_s"
     length_m: float = 0.0              # along the trajectory
     min_clearance_m: float = float("inf")
     tight_samples: int = 0             # samples closer than half_width + margin to a point
@@ -168,7 +169,7 @@ class Route:
              "path_length_m": self.path_length_m, "narrow_length_m": self.narrow_length_m,
              "weighted_cost": self.weighted_cost,
              "alternatives": [a.to_json() for a in self.alternatives],
-             "path_count": self.path_count, "bound_hit": self.bound_hit,
+             "path_count": self.path_count, "bound_hit": self.bound_hit, "bound": self.bound,
              "method": self.method, "start_node": self.start_node, "goal_node": self.goal_node,
              "start_distance_m": self.start_distance_m, "goal_distance_m": self.goal_distance_m,
              "trajectory_length_m": self.length_m,
@@ -273,6 +274,8 @@ def find_route(model, start, goal, options=None, *, obstacle_points=None,
     route = Route(path=best.nodes, cost=best.cost, path_length_m=best.length_m,
                   alternatives=paths[1:], path_count=int(d["path_count"]),
                   bound_hit=bool(d["bound_hit"]), method=d["method_used"],
+                  bound=("max_paths" if d["count_bound_hit"] else
+                         "time_limit_s" if d["time_bound_hit"] else None),
                   start_node=int(d["start_node"]), goal_node=int(d["goal_node"]),
                   start_distance_m=float(d["start_distance_m"]),
                   goal_distance_m=float(d["goal_distance_m"]),
