@@ -54,12 +54,18 @@ def clear_scene():
         bpy.data.meshes.remove(mesh)
 
 
+LAST_CPU = [0.0]
+
+
 def timed(fn):
+    """Wall seconds and vertex count of fn + the depsgraph update; the process CPU
+    seconds (all threads) go to LAST_CPU: on a shared machine wall time counts others."""
     clear_scene()
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     fn()
     bpy.context.view_layer.update()   # what the user waits for before the first redraw
     seconds = time.perf_counter() - start
+    LAST_CPU[0] = time.process_time() - cpu
     counts = [len(o.data.vertices) for o in bpy.data.objects if o.type == "MESH"]
     return seconds, sum(counts)
 
@@ -117,13 +123,15 @@ def main():
         op_s, op_n = timed(lambda: bpy.ops.asiswalk.import_scan(filepath=big, origin="AUTO"))
         assert op_n == args.points, op_n
         print("asiswalk Import Scan (bpy.ops.asiswalk.import_scan), end to end: %.2f s "
-              "(%.1f M points/s)" % (op_s, args.points / op_s / 1e6), flush=True)
+              "(%.1f M points/s; process CPU %.2f s)"
+              % (op_s, args.points / op_s / 1e6, LAST_CPU[0]), flush=True)
 
         name, importer = blender_ply_importer()
         small_n = min(1_000_000, args.points)
         small = os.path.join(folder, "scan_%d.ply" % small_n)
         write_ply(small, small_n)
         trial_s, trial_n = timed(lambda: importer(small))
+        trial_cpu = LAST_CPU[0]
         projected = trial_s * args.points / small_n
         if small_n == args.points or projected <= args.peer_limit:
             peer_s, peer_n = (trial_s, trial_n) if small_n == args.points else \
@@ -133,9 +141,10 @@ def main():
             print("asiswalk is %.1fx faster" % (peer_s / op_s))
         else:
             rate = trial_n / trial_s
-            print("Blender's importer %s: %.2f s on a %d-point subset (%.3f M points/s); "
-                  "the full file would take about %.0f s (> --peer-limit %.0f s), not run"
-                  % (name, trial_s, trial_n, rate / 1e6, projected, args.peer_limit))
+            print("Blender's importer %s: %.2f s on a %d-point subset (%.3f M points/s; "
+                  "process CPU %.2f s); the full file would take about %.0f s "
+                  "(> --peer-limit %.0f s), not run"
+                  % (name, trial_s, trial_n, rate / 1e6, trial_cpu, projected, args.peer_limit))
             print("asiswalk is about %.0fx faster (by rate)" % (projected / op_s))
     finally:
         shutil.rmtree(folder, ignore_errors=True)
