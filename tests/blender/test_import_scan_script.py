@@ -1,18 +1,16 @@
 """blender_scripts/import_scan.py run as a user runs it: Debian's `blender -b` in a subprocess."""
 import json
 import subprocess
-import sys
 from pathlib import Path
 
+import matplotlib.image
 import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 SCRIPT = ROOT / "blender_scripts" / "import_scan.py"
-sys.path.insert(0, str(Path(__file__).parent / "cases"))
+from tests_blender_paths import CASES  # noqa: F401,E402  (puts cases/ on sys.path)
 from scan_files import stairs_scan, write_ply  # noqa: E402
-
-BACKGROUND = np.array([0.045, 0.05, 0.06])   # the preview's world colour (linear)
 
 
 def run_script(blender, *args, timeout=300):
@@ -47,10 +45,9 @@ def test_script_writes_blend_and_png(imported):
 
 
 def test_preview_shows_the_points_where_the_camera_frames_them(imported):
-    image = pytest.importorskip("matplotlib.image")
     proc, _, png, _ = imported
     assert proc.returncode == 0, proc.stderr[-3000:]
-    pixels = image.imread(str(png))[:, :, :3].astype(np.float64)    # sRGB in [0, 1]
+    pixels = matplotlib.image.imread(str(png))[:, :, :3].astype(np.float64)    # sRGB in [0, 1]
     assert pixels.shape == (270, 480, 3)
     background = np.median(pixels.reshape(-1, 3), axis=0)           # the world colour
     assert np.all(background < 0.35)
