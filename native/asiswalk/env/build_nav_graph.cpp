@@ -220,7 +220,21 @@ NavGraphResult build_nav_graph(const float* points, std::size_t count,
       }
     }
 
+    // For the edge distance, the strip between the walk surface and an obstacle (PCA
+    // normals tilt where floor meets wall, so W_k stops a few cm short of it) is not an
+    // edge: there the obstacle distance is the clearance. Cells within connect_gap of a
+    // blocked cell count as walk; a real drop-off (no wall) stays an edge.
     std::vector<std::uint8_t> walk = R.mask;
+    {
+      const int g = std::max(1, int(std::ceil(o.connect_gap / cell)));
+      for (int y = 0; y < G.ny; ++y)
+        for (int x = 0; x < G.nx; ++x) {
+          if (!blocked[G.index(x, y)]) continue;
+          for (int v = std::max(0, y - g); v <= std::min(G.ny - 1, y + g); ++v)
+            for (int u = std::max(0, x - g); u <= std::min(G.nx - 1, x + g); ++u)
+              walk[G.index(u, v)] = 1;
+        }
+    }
     for (std::size_t c = 0; c < ncell; ++c) walk[c] |= under_obstacle[c];
     // Cell centre to the nearest empty cell's centre, plus half a cell to its near side.
     std::vector<float> edge_dist = distance_to_edge(walk, G);
@@ -365,6 +379,22 @@ NavGraphResult build_nav_graph(const float* points, std::size_t count,
       n.y = G.cy(pixel / G.nx);
       n.z = R.height[pixel];
       n.radius = pixel_radius(pixel);
+      // The medial pixel is the centre line to within half a cell: move the node within
+      // its cell to where the clearance to the obstacle points is largest.
+      if (obstacle_index.size() > 0) {
+        const float cap = std::min(edge_dist[pixel] * cell, o.max_radius);
+        const float here[2] = {n.x, n.y};
+        float best = obstacle_index.nearest(here).second, bx = n.x, by = n.y;
+        for (int j = -2; j <= 2; ++j)
+          for (int i = -2; i <= 2; ++i) {
+            float q[2] = {here[0] + 0.25f * i * cell, here[1] + 0.25f * j * cell};
+            float d = obstacle_index.nearest(q).second;
+            if (d > best + 1e-4f) { best = d; bx = q[0]; by = q[1]; }
+          }
+        n.x = bx;
+        n.y = by;
+        n.radius = std::min(best, cap);
+      }
       n.slope = 0;
       n.surface = k;
       n.kind = 0;
