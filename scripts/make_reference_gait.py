@@ -42,6 +42,7 @@ STATURE = 1.70
 CADENCE = 113.0  # steps/min, Perry & Burnfield
 FPS = 120.0
 CYCLES = 4
+DOUBLE = 0.24  # double support after each heel strike, fraction of a half cycle (12 % of the cycle)
 
 
 def read_pinzone(path):
@@ -97,16 +98,23 @@ def main():
     _, feet = body.pose(dofs)  # pelvis at the origin (x, y = 0): pelvis-relative sole points
     feet = feet.reshape(n, 2, 6, 3)
     pelvis = np.zeros((n, 3))
-    # The support foot is the one that struck the floor last (left at 0, right at half a cycle);
-    # its lowest sole point is the pivot. Height: the lowest sole point of either foot on z = 0,
-    # so nothing goes below the floor.
-    support = (np.mod(phase, 1.0) >= 0.5).astype(int)
-    for f in range(n):
-        s = support[f]
-        k = np.argmin(feet[f, s, :, 2])
-        if f > 0:
-            pelvis[f, :2] = pelvis[f - 1, :2] - (feet[f, s, k, :2] - feet[f - 1, s, k, :2])
-        pelvis[f, 2] = body.pelvis_height - feet[f, :, :, 2].min()
+    # Support: the foot that struck the floor last (left at 0, right at half a cycle); during
+    # the double support after a heel strike (the first DOUBLE of each half cycle) the pelvis
+    # follows a blend of both feet's pivots, moving from the trailing foot's to the leading
+    # foot's, so the unavoidable slip is shared instead of all on one foot. A pivot is its
+    # foot's lowest sole point. Height: the lowest sole point of either foot on z = 0.
+    half = np.mod(phase, 0.5) / 0.5
+    lead = (np.mod(phase, 1.0) >= 0.5).astype(int)
+    w_lead = np.clip(half / DOUBLE, 0.0, 1.0)
+    for f in range(1, n):
+        move = np.zeros(2)
+        for s, w in ((lead[f], w_lead[f]), (1 - lead[f], 1.0 - w_lead[f])):
+            if w <= 0:
+                continue
+            k = np.argmin(feet[f, s, :, 2])
+            move += w * (feet[f, s, k, :2] - feet[f - 1, s, k, :2])
+        pelvis[f, :2] = pelvis[f - 1, :2] - move
+    pelvis[:, 2] = body.pelvis_height - feet[:, :, :, 2].min(axis=(1, 2))
     dofs[:, 0:3] = pelvis
     dofs[:, 0] -= dofs[:, 0].mean()
     d = core.DhmMotion(body, dofs, 1.0 / FPS, source="reference_gait.bvh")
@@ -125,19 +133,18 @@ def main():
     slides = []
     for s in range(2):
         for a, b in _runs(g.contact[:, s]):
-            # While the foot is down, its lowest sole point's horizontal travel (pivot slide).
+            # While the analysis has the foot down, its lowest sole point's horizontal travel.
             pts = fp[a:b, s]
             low = np.argmin(pts[:, :, 2], axis=1)
             path = pts[np.arange(b - a), low, :2]
-            step = np.linalg.norm(np.diff(path, axis=0), axis=1)
             same = low[1:] == low[:-1]
-            slides.append(step[same].sum())
+            slides.append(np.linalg.norm(np.diff(path, axis=0), axis=1)[same].sum())
     print(f"wrote {out} ({n} frames, {FPS:.0f} Hz, {len(names)} joints, stature {STATURE} m); "
           f"read back with FK within {1000 * readback_error:.3f} mm")
     print(f"analysis: strides {len(g.strides)}, stride length {g.stride_length:.3f} m "
           f"(Perry & Burnfield average 1.41 m), cadence {g.cadence:.1f} steps/min (set {CADENCE}), "
           f"speed {g.speed:.2f} m/s, double support {g.double_support:.2f}")
-    print(f"foot slide per stance (pivot point): max {1000 * max(slides):.2f} mm, "
+    print(f"foot slide per stance (lowest sole point, contact as analyse_gait finds it): max {1000 * max(slides):.2f} mm, "
           f"mean {1000 * np.mean(slides):.2f} mm; floor penetration {1000 * penetration:.2f} mm")
 
 
