@@ -130,3 +130,20 @@ def test_too_short_a_clip_has_no_gait_cycle(shared_data):
     short = core.DhmMotion(d.body, d.dofs[:40], d.frame_time, source="short.bvh")
     with pytest.raises(MotionFormatError, match="short.bvh.*no detectable gait cycle"):
         core.analyse_gait(short)
+
+
+def test_default_reference_gait_asset():
+    """assets/reference_gait.bvh (scripts/make_reference_gait.py): a level walk at the set
+    cadence with a stride near Perry & Burnfield's adult 1.41 m, feet never below the floor."""
+    from pathlib import Path
+    path = Path(__file__).resolve().parents[2] / "assets" / "reference_gait.bvh"
+    clip = core.read_bvh(path, units="cm")
+    assert clip.names[:2] == ["pelvis", "hip_l"] and clip.frames > 400
+    d = core.retarget(clip, rig={n: n for n in ("pelvis", "hip_l", "knee_l", "ankle_l", "toe_l", "hip_r",
+                                                "knee_r", "ankle_r", "toe_r", "lumbar", "thorax", "neck")},
+                      ground_to_floor=False)
+    g = core.analyse_gait(d)
+    assert g.cadence == pytest.approx(113, abs=3)
+    assert g.stride_length == pytest.approx(1.41, rel=0.1)
+    _, feet = d.joint_positions()
+    assert feet[:, :, 2].min() > -0.02
