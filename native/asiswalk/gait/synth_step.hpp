@@ -13,6 +13,7 @@
 //      and knee flexion by solve_leg_ik, the stance leg to the reference stance ankle
 //      (the foot stays planted at its footprint), the swing leg to f''_A;
 //   5. ROM: the DHM table's limits for those DOFs.
+//   6. heel rise about the stance toe where the stance leg falls short (option).
 // Not yet wired (see docs/gait_synthesis.md): strides other than the reference's
 // (A8 CCD F_t + stance splines), A10 ankle angles from elevation angles on slopes, A11
 // on stairs, turning (theta_hip^inter growing to theta_rot), heel-to-toe contact.
@@ -32,6 +33,16 @@ struct SynthStepOptions {
   // motion in time, so that h_t = 0 reproduces the reference; true = Eqs. 2-3 as printed.
   bool remap_reference_height = false;
   double ik_tolerance = 1e-6;   // metres, ankle error up to which a frame counts as reached
+  // A12 heel-to-toe contact where the stance leg cannot reach its planted ankle (late
+  // stance on an upward slope): the stance foot turns about its toe joint (p_c = toe)
+  // about the step's lateral axis, just enough (bisection, up to max_heel_rise_deg) for
+  // the leg to reach, and the ankle dorsiflexion follows from the foot's new elevation
+  // angle (ankle_dorsiflexion_for_elevation). Never triggers when the leg reaches.
+  bool heel_rise = true;
+  // The stance foot keeps the reference's elevation angle (turned by the heel rise): its
+  // ankle dorsiflexion follows the new shank pitch, so the planted foot does not tilt.
+  bool keep_stance_elevation = true;
+  double max_heel_rise_deg = 60.0;  // degrees, (0, 90]
 };
 
 struct SynthStepResult {
@@ -42,6 +53,7 @@ struct SynthStepResult {
   std::vector<std::uint8_t> reached; // N x 2 (stance, swing): IK reached its target
   std::size_t unreached_frames = 0;  // frames where either leg missed its target
   std::size_t clamped_frames = 0;    // frames where a ROM limit clamped a leg joint
+  std::size_t heel_rise_frames = 0;  // frames where the stance foot turned about its toe
   double max_ankle_error = 0.0;      // metres, over both legs and all frames
 };
 

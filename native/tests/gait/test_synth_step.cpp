@@ -118,13 +118,33 @@ TEST_CASE("sloped step: the swing foot lands h_t higher, the pelvis rises by g_P
     swing_missed += !r.reached[2 * i + 1];
   }
   MESSAGE("6 deg ramp, h_t " << ht << " m: stance leg short in " << stance_missed
-                             << " frames, swing leg in " << swing_missed << ", max ankle error "
+                             << " frames, swing leg in " << swing_missed << ", heel rise in "
+                             << r.heel_rise_frames << " frames, max ankle error "
                              << r.max_ankle_error << " m (pelvis rise g_P(1) " << ratio * ht << " m)");
   CHECK(swing_missed == 0);
-  // Known gap: the stance foot stays planted flat (A10 ankle angles and the A12 heel-to-toe
-  // transition are not wired yet), so late in stance the raised pelvis over-stretches the
-  // stance leg; the shortfall is bounded by the pelvis rise.
-  CHECK(r.max_ankle_error <= ratio * ht + 1e-3);
+  CHECK(stance_missed == 0);  // the heel rises about the toe where the leg would fall short
+  CHECK(r.heel_rise_frames > 0);
+  // the stance toe joint stays where the reference put it (no slide) while the heel rises
+  const int toe_j = step.stance_foot == 0 ? body::kToeL : body::kToeR;
+  double ja[body::kDhmJointCount * 3], jb[body::kDhmJointCount * 3];
+  double slide = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    body::dhm_pose(ref.rt.body, &r.dofs[i * body::kDhmDofCount], ja, nullptr, nullptr);
+    body::dhm_pose(ref.rt.body, &step.dofs[i * body::kDhmDofCount], jb, nullptr, nullptr);
+    slide = std::max(slide, std::sqrt(std::pow(ja[3 * toe_j] - jb[3 * toe_j], 2) +
+                                      std::pow(ja[3 * toe_j + 1] - jb[3 * toe_j + 1], 2) +
+                                      std::pow(ja[3 * toe_j + 2] - jb[3 * toe_j + 2], 2)));
+  }
+  MESSAGE("stance toe joint displacement from the reference: max " << slide << " m");
+  CHECK(slide < 0.01);  // the issue's stance-foot slide bound
+  // without the heel rise the planted stance foot over-stretches the leg late in stance
+  SynthStepOptions planted = o;
+  planted.heel_rise = false;
+  auto rp = synthesise_step(ref.rt.body, step, ref.ga.phases, planted);
+  MESSAGE("without heel rise: unreached " << rp.unreached_frames << " frames, max ankle error "
+                                          << rp.max_ankle_error << " m");
+  CHECK(rp.heel_rise_frames == 0);
+  CHECK(rp.max_ankle_error <= ratio * ht + 1e-3);
 }
 
 TEST_CASE("synthesise_step rejects bad input") {
