@@ -108,13 +108,10 @@ def check_output(path, overwrite, what):
 
 
 def import_asiswalk():
-    try:
-        import asiswalk
-    except ImportError:
-        root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-        sys.path.insert(0, os.path.join(root, "addon"))
-        import asiswalk
-    return asiswalk
+    """This checkout's asiswalk, even when a user add-on link points at another one."""
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    from checkout_addon import import_checkout_asiswalk
+    return import_checkout_asiswalk()
 
 
 def run(argv):
