@@ -417,9 +417,13 @@ void bind_synth(py::module_& m) {
   // --- one step on flat / sloped ground (synth_step.hpp) -------------------------
   m.def("synthesise_step", [](const body::Dhm& dhm, const GaitStep& step, py::handle phases,
                               double terrain_height, bool remap_reference_height,
-                              double ik_tolerance) {
+                              double ik_tolerance, bool heel_rise, bool keep_stance_elevation,
+                              double max_heel_rise_deg) {
     auto ph = doubles(phases, "phases");
     SynthStepOptions o;
+    o.heel_rise = heel_rise;
+    o.keep_stance_elevation = keep_stance_elevation;
+    o.max_heel_rise_deg = max_heel_rise_deg;
     o.terrain_height = terrain_height;
     o.remap_reference_height = remap_reference_height;
     o.ik_tolerance = ik_tolerance;
@@ -438,9 +442,12 @@ void bind_synth(py::module_& m) {
     d["unreached_frames"] = r.unreached_frames;
     d["clamped_frames"] = r.clamped_frames;
     d["max_ankle_error"] = r.max_ankle_error;
+    d["heel_rise_frames"] = r.heel_rise_frames;
     return d;
   }, py::arg("dhm"), py::arg("step"), py::arg("phases"), py::arg("terrain_height") = 0.0,
      py::arg("remap_reference_height") = false, py::arg("ik_tolerance") = 1e-6,
+     py::arg("heel_rise") = true, py::arg("keep_stance_elevation") = true,
+     py::arg("max_heel_rise_deg") = 60.0,
      "One step on flat/sloped ground from a reference GaitStep (see synth_step.hpp).");
 
   // --- A7 ---------------------------------------------------------------------

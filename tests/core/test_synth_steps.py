@@ -185,7 +185,9 @@ def test_synthesise_step_on_a_real_clip_flat_and_ramp(shared_data):
     ht = step.length * math.tan(math.radians(3.0))
     ramp = gs.synthesise_step(analysis, ht)
     assert ramp["swing_ankle"][-1, 2] - flat["swing_ankle"][-1, 2] == pytest.approx(ht, abs=1e-9)
-    assert ramp["reached"][:, 1].all()
+    assert ramp["reached"].all()  # the heel rises about the toe where the stance leg falls short
+    planted = gs.synthesise_step(analysis, ht, heel_rise=False)
+    assert planted["heel_rise_frames"] == 0 and planted["reached"][:, 1].all()
     with pytest.raises(asiswalk.ParameterError):
         gs.synthesise_step(analysis, step=len(analysis.steps))
 

@@ -308,14 +308,19 @@ def find_stair_footprint(heel, direction, stride: float, nosing_point, into_trea
 
 
 def synthesise_step(analysis, terrain_height: float = 0.0, *, step: Optional[int] = None,
-                    remap_reference_height: bool = False, ik_tolerance: float = 1e-6) -> dict:
+                    remap_reference_height: bool = False, ik_tolerance: float = 1e-6,
+                    heel_rise: bool = True, keep_stance_elevation: bool = True,
+                    max_heel_rise_deg: float = 60.0) -> dict:
     """One step on flat or sloped ground from a reference gait analysis (A9 + A12).
 
     ``analysis``: an :func:`asiswalk.analyse_gait` result; ``step``: index into its
     steps (default: its reference step); ``terrain_height``: h_t in metres (a ramp of
     angle a: step length * tan(a)). Returns dofs (N, 41), pelvis, swing_ankle,
     stance_ankle ((N, 3) world), reached ((N, 2) stance, swing), unreached_frames,
-    clamped_frames, max_ankle_error (m). See native/asiswalk/gait/synth_step.hpp.
+    clamped_frames, heel_rise_frames, max_ankle_error (m). ``heel_rise``: the stance foot
+    turns about its toe where the stance leg would fall short; ``keep_stance_elevation``:
+    the stance ankle angle keeps the foot's reference elevation angle. See
+    native/asiswalk/gait/synth_step.hpp.
     """
     steps = analysis.steps
     index = analysis.reference_step if step is None else int(step)
@@ -325,4 +330,5 @@ def synthesise_step(analysis, terrain_height: float = 0.0, *, step: Optional[int
     dhm = analysis.motion.body._d
     return _native().synthesise_step(dhm, steps[index], _f64("phases", analysis.phases, 1),
                                      float(terrain_height), bool(remap_reference_height),
-                                     float(ik_tolerance))
+                                     float(ik_tolerance), bool(heel_rise),
+                                     bool(keep_stance_elevation), float(max_heel_rise_deg))
