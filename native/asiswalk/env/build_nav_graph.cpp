@@ -572,7 +572,11 @@ NavGraphResult build_nav_graph(const float* points, std::size_t count,
           lo = std::min(lo, t);
           hi = std::max(hi, t);
         }
-        if (hi - lo + cell < o.min_passage_width) continue;
+        // The body must fit through the crossing; a fragment smaller than that (an
+        // occlusion shadow cut a piece off a floor) joins if the whole of it touches.
+        const float frag = std::min(
+            std::max(A.grid.nx, A.grid.ny) - 4, std::max(B.grid.nx, B.grid.ny) - 4) * cell;
+        if (hi - lo + cell < std::min(o.min_passage_width, 0.8f * frag)) continue;
         auto dist_to_cells = [&](const Node& n) {
           float best = std::numeric_limits<float>::max();
           for (auto& c : cells) best = std::min(best, std::hypot(c[0] - n.x, c[1] - n.y));
