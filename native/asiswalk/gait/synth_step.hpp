@@ -15,8 +15,8 @@
 //   5. ROM: the DHM table's limits for those DOFs.
 //   6. heel rise about the stance toe where the stance leg falls short (option).
 // Not yet wired (see docs/gait_synthesis.md): strides other than the reference's
-// (A8 CCD F_t + stance splines), A10 ankle angles from elevation angles on slopes, A11
-// on stairs, turning (theta_hip^inter growing to theta_rot), heel-to-toe contact.
+// (A8 CCD F_t + stance splines), the swing foot's A10 elevation angles, the stance foot
+// lying on the slope's plane P, A11 on stairs, turning (theta_hip^inter growing to theta_rot).
 #include <cstdint>
 #include <vector>
 
