@@ -287,8 +287,22 @@ RetargetResult retarget(const Motion& motion, const RetargetOptions& opt) {
   (void)unused;
   if (!v_ft.empty()) {
     double len = median(v_ft);
-    d.toe_joint_height = std::clamp(percentile(z_toe, 0.05) - floor_z, 0.0, d.ankle_height - 0.005);
-    double dz = d.ankle_height - d.toe_joint_height;
+    // The foot's rest (sole flat) direction: the median pitch of ankle -> toe over the
+    // frames where both the ankle and the toe joint are near their lowest (foot flat on
+    // the floor), so the DHM's ankle angle is ~0 when the source's foot is flat.
+    double za = percentile(z_ankle, 0.05), zt = percentile(z_toe, 0.05);
+    std::vector<double> drops;
+    for (std::size_t f = 0; f < F; ++f)
+      for (int s = 0; s < 2; ++s) {
+        int hip = s ? kHipR : kHipL;
+        Vector3d a = P(f, hip + 2), t = P(f, hip + 3);
+        if (a.z() < za + 0.015 && t.z() < zt + 0.015 && (t - a).norm() > 1e-6)
+          drops.push_back((a.z() - t.z()) / (t - a).norm());
+      }
+    double drop = drops.size() >= 4 ? std::clamp(median(drops), 0.0, 0.95)
+                                    : (d.ankle_height - std::clamp(zt - floor_z, 0.0, d.ankle_height)) / std::max(len, 1e-3);
+    double dz = std::min(drop * len, d.ankle_height);
+    d.toe_joint_height = d.ankle_height - dz;
     d.toe_joint_forward = std::sqrt(std::max(len * len - dz * dz, 0.0025));
   } else {
     d.toe_joint_height = 0.4 * d.ankle_height;
