@@ -66,9 +66,10 @@ def main():
     w("\n## Segment lengths from a motion-capture clip (`retarget`, `Body.from_motion`)\n")
     w("As in the paper (the DHM has the dimensions of the gait-database subject), retargeting measures "
       "the subject's own segments on the clip: medians over all frames of hip separation, thigh, "
-      "shank, ankle→toe, toe→toe tip, trunk segments, shoulder width, upper arm, forearm, hand; ankle and "
-      "toe-joint heights above the floor (the 1st percentile of the toe-tip heights) from their 5th "
-      "percentiles; stature = leg length / 0.530 (Drillis & Contini hip height); foot length and width "
+      "shank, ankle→toe, toe→toe tip, trunk segments, shoulder width, upper arm, forearm, hand; the ankle "
+      "height above the floor (the 1st percentile of the toe-tip heights) from its 5th percentile; the "
+      "foot's flat-sole direction from the median pitch of ankle→toe over the frames where both are at "
+      "their lowest; stature = leg length / 0.530 (Drillis & Contini hip height); foot length and width "
       "from that stature (0.152H, 0.055H) with the heel behind the ankle by L_f − (ankle→toe) − (toe "
       "length), clamped to 15–35 % of L_f.\n")
     w("## Foot model\n")
