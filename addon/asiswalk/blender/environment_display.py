@@ -248,3 +248,71 @@ def environment_scans(scene):
     """Scan objects of ``scene`` that have an environment, by name."""
     return sorted((o for o in scene.objects
                    if o.type == "MESH" and SUMMARY_PROPERTY in o), key=lambda o: o.name)
+
+
+# ---- a headless Workbench view of the environment -----------------------------------
+def _sample_segments(a, b, spacing):
+    """Points every ``spacing`` m along the segments a[i] -> b[i] ((S,3) each)."""
+    a, b = np.asarray(a, np.float32), np.asarray(b, np.float32)
+    if len(a) == 0:
+        return np.zeros((0, 3), np.float32)
+    n = np.maximum(2, np.ceil(np.linalg.norm(b - a, axis=1) / spacing).astype(int) + 1)
+    t = np.concatenate([np.linspace(0.0, 1.0, k, dtype=np.float32) for k in n])
+    i = np.repeat(np.arange(len(a)), n)
+    return a[i] + (b[i] - a[i]) * t[:, None]
+
+
+def render_environment_preview(scene, model, filepath, resolution=(960, 540), extra_lines=()):
+    """Renders the model to the PNG ``filepath`` with Workbench (which draws neither loose
+    edges nor point clouds with colours): walk points as small octahedra coloured by
+    surface, graph nodes and edges white, tread boundaries red, each of ``extra_lines``
+    ((K,3) polylines, e.g. a route) yellow. Adds a camera; removes its temporary mesh."""
+    from . import preview
+    walk = model.point_surface >= 0
+    pts = [np.asarray(model.points, np.float32)[walk]]
+    cols = [surface_colors(len(model.surfaces))[model.point_surface[walk]]]
+    g = model.nav_graph
+    e = graph_edges(g)
+    white = _sample_segments(g.node_position[e[:, 0]], g.node_position[e[:, 1]], 0.03)
+    pts.append(np.concatenate([white, g.node_position]))
+    cols.append(np.ones((len(pts[-1]), 3), np.float32))
+    for color, lines, closed in (((0.95, 0.1, 0.1), [b.polygon for f in model.flights
+                                                     for b in f.boundaries], True),
+                                 ((1.0, 0.85, 0.1), list(extra_lines), False)):
+        for line in lines:
+            line = np.asarray(line, np.float32)
+            ends = np.roll(line, -1, axis=0) if closed else line[1:]
+            seg = _sample_segments(line[:len(ends)], ends, 0.02)
+            pts.append(seg)
+            cols.append(np.tile(np.float32(color), (len(seg), 1)))
+    world = np.concatenate(pts)
+    colors = np.concatenate(cols)
+    cam = preview.frame_camera(scene, world, resolution)
+    radius = cam.data.ortho_scale / resolution[0] * 1.2
+    mesh = preview.octahedra_mesh("asiswalk environment preview", world, colors, radius)
+    obj = bpy.data.objects.new(mesh.name, mesh)
+    scene.collection.objects.link(obj)
+    hidden = [(o, o.hide_render) for o in scene.objects if o is not obj]
+    try:
+        for o, _ in hidden:
+            o.hide_render = True
+        if scene.world is None:
+            scene.world = bpy.data.worlds.new("asiswalk preview world")
+        scene.world.color = (0.045, 0.05, 0.06)
+        render = scene.render
+        render.engine = "BLENDER_WORKBENCH"
+        render.resolution_x, render.resolution_y = resolution
+        render.resolution_percentage = 100
+        render.image_settings.file_format = "PNG"
+        render.filepath = filepath
+        scene.view_settings.view_transform = "Standard"   # colours as given (not Filmic/AgX)
+        scene.display.render_aa = "FXAA"
+        scene.display.shading.light = "FLAT"
+        scene.display.shading.color_type = "VERTEX"
+        bpy.ops.render.render(write_still=True, scene=scene.name)
+    finally:
+        for o, h in hidden:
+            o.hide_render = h
+        bpy.data.objects.remove(obj)
+        bpy.data.meshes.remove(mesh)
+    return cam

@@ -177,3 +177,20 @@ def test_operator_needs_a_scan_as_active_object():
     bpy.context.view_layer.objects.active = obj
     assert not bpy.ops.asiswalk.build_environment.poll()
     assert "ASISWALK_PT_environment" in dir(bpy.types)
+
+
+def test_preview_render_shows_surfaces_graph_and_red_tread_boundaries(sample, tmp_path):
+    _, model = sample
+    png = tmp_path / "env.png"
+    display.render_environment_preview(bpy.context.scene, model, str(png), resolution=(320, 180))
+    image = bpy.data.images.load(str(png))
+    px = np.empty(320 * 180 * 4, dtype=np.float32)
+    image.pixels.foreach_get(px)
+    rgb = px.reshape(180, 320, 4)[:, :, :3]
+    background = np.median(rgb.reshape(-1, 3), axis=0)
+    drawn = np.abs(rgb - background).sum(axis=2) > 0.15
+    assert 0.05 < drawn.mean() < 0.9
+    red = (rgb[:, :, 0] > 0.6) & (rgb[:, :, 1] < 0.2) & (rgb[:, :, 2] < 0.2)
+    white = rgb.min(axis=2) > 0.75
+    assert red.sum() > 20 and white.sum() > 20
+    assert [o.name for o in bpy.data.objects] == ["asiswalk preview camera"]   # no leftovers
