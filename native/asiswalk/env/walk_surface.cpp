@@ -159,41 +159,47 @@ WalkSurfaceResult extract_walk_surfaces(const float* points, const float* normal
   }
 
   // Rule 5: links between clusters through an x-y grid of cells of link_distance / 2;
-  // each cell keeps the z range of every cluster in it; clusters in the same or adjacent
-  // cells whose z ranges come within max_climb are linked.
-  const double cell = std::clamp(o.link_distance > 0 ? o.link_distance / 2 : 0.05, 0.01, 0.05);
+  // each cell keeps the z range of every cluster in it; clusters within two cells of each
+  // other whose z ranges come within max_climb are linked. Areas are counted on a grid of
+  // max(5 cm, neighbour_radius / 2) cells (coarser for sparse airborne clouds).
   struct CellEntry {
     std::uint64_t key;
     std::int32_t cluster;
     float zmin, zmax;
   };
-  std::vector<CellEntry> cells;
-  cells.reserve(H / 2);
-  for (std::size_t h = 0; h < H; ++h) {
-    if (!alive[label[h]]) continue;
-    const float* p = points + 3 * horiz[h];
-    cells.push_back({cell_key(std::int64_t(std::floor(p[0] / cell)),
-                              std::int64_t(std::floor(p[1] / cell))),
-                     label[h], p[2], p[2]});
-  }
-  std::sort(cells.begin(), cells.end(), [](const CellEntry& a, const CellEntry& b) {
-    return a.key < b.key || (a.key == b.key && a.cluster < b.cluster);
-  });
-  std::size_t u = 0;  // merge duplicates (same cell, same cluster)
-  for (std::size_t i = 0; i < cells.size(); ++i) {
-    if (u > 0 && cells[u - 1].key == cells[i].key && cells[u - 1].cluster == cells[i].cluster) {
-      cells[u - 1].zmin = std::min(cells[u - 1].zmin, cells[i].zmin);
-      cells[u - 1].zmax = std::max(cells[u - 1].zmax, cells[i].zmax);
-    } else {
-      cells[u++] = cells[i];
+  auto grid = [&](double cell) {
+    std::vector<CellEntry> cells;
+    cells.reserve(H / 2);
+    for (std::size_t h = 0; h < H; ++h) {
+      if (!alive[label[h]]) continue;
+      const float* p = points + 3 * horiz[h];
+      cells.push_back({cell_key(std::int64_t(std::floor(p[0] / cell)),
+                                std::int64_t(std::floor(p[1] / cell))),
+                       label[h], p[2], p[2]});
     }
-  }
-  cells.resize(u);
+    std::sort(cells.begin(), cells.end(), [](const CellEntry& a, const CellEntry& b) {
+      return a.key < b.key || (a.key == b.key && a.cluster < b.cluster);
+    });
+    std::size_t u = 0;  // merge duplicates (same cell, same cluster)
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      if (u > 0 && cells[u - 1].key == cells[i].key && cells[u - 1].cluster == cells[i].cluster) {
+        cells[u - 1].zmin = std::min(cells[u - 1].zmin, cells[i].zmin);
+        cells[u - 1].zmax = std::max(cells[u - 1].zmax, cells[i].zmax);
+      } else {
+        cells[u++] = cells[i];
+      }
+    }
+    cells.resize(u);
+    return cells;
+  };
+  const double area_cell = std::max(0.05, o.neighbour_radius / 2);
   std::vector<double> cluster_area(C, 0.0);
-  for (auto& ce : cells) cluster_area[ce.cluster] += cell * cell;
+  for (auto& ce : grid(area_cell)) cluster_area[ce.cluster] += area_cell * area_cell;
+  const double cell = std::max(0.01, o.link_distance / 2);
+  std::vector<CellEntry> cells = o.link_distance > 0 ? grid(cell) : std::vector<CellEntry>{};
   std::unordered_map<std::uint64_t, float> link_gap;  // (a << 32 | b) -> smallest gap
   if (o.link_distance > 0) {
-    const int reach = std::max(1, int(std::ceil(o.link_distance / cell - 1e-9)));
+    const int reach = 2;
     for (std::size_t i = 0; i < cells.size(); ++i) {
       const std::uint64_t key = cells[i].key;
       const std::int64_t cx = std::int64_t(key >> 32) - (1ll << 31);

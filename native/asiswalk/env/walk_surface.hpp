@@ -59,8 +59,8 @@ struct WalkSurface {
   float slope_deg = 0;             // angle between that normal and +Z, degrees
   float z_min = 0, z_max = 0;      // metres
   float bbox_min[2] = {0, 0}, bbox_max[2] = {0, 0};  // x-y bounding box, metres
-  float area = 0;                  // m^2, x-y area covered (occupied cells of half the
-                                   //   link distance, at most 5 cm)
+  float area = 0;                  // m^2, x-y area covered: occupied cells of
+                                   //   max(5 cm, neighbour_radius / 2)
   std::int32_t component = 0;      // linked component (rule 5), numbered by first surface
   bool reachable = true;
 };
