@@ -70,7 +70,7 @@ RouteOptions options_from(const py::dict& d) {
       "beta", "step_free", "step_free_max_rise_m", "max_slope_deg", "min_clear_width_m",
       "max_step_height_m", "max_paths", "time_limit_s", "k_alternatives", "pelvis_height_m",
       "spacing_m", "margin_m", "half_width_m", "method", "max_snap_distance_m", "wall_clearance_m",
-      "excluded_tolerance_m", "open_radius_m", "tight_radius_m", "curvature_weight_m2",
+      "excluded_tolerance_m", "node_reach_m", "open_radius_m", "tight_radius_m", "curvature_weight_m2",
       "fidelity_weight", "iterations", "obstacle_band_low_m", "obstacle_band_high_m",
       "with_trajectory"};
   for (auto item : d) {
@@ -106,6 +106,7 @@ RouteOptions options_from(const py::dict& d) {
   get("max_snap_distance_m", o.snap.max_distance_m);
   get("wall_clearance_m", o.snap.wall_clearance_m);
   get("excluded_tolerance_m", o.snap.excluded_tolerance_m);
+  get("node_reach_m", o.snap.node_reach_m);
   o.snap.wall_band_low_m = o.trajectory.obstacle_band_low_m;
   o.snap.wall_band_high_m = o.trajectory.obstacle_band_high_m;
   get("open_radius_m", o.preference.open_radius_m);
@@ -196,9 +197,10 @@ void bind_route(py::module_& m) {
   m.def(
       "find_route",
       [](py::object graph, py::object obstacle_points, py::object start, py::object goal,
-         py::dict options, bool raise_errors, py::object progress) {
+         py::dict options, bool raise_errors, py::object progress, py::object walk_surface_points) {
         const env::NavGraph g = graph_from(graph);
         const auto obstacles = points_from(obstacle_points, "obstacle_points");
+        const auto surface = points_from(walk_surface_points, "walk_surface_points");
         const auto s = point_from(start, "start");
         const auto t = point_from(goal, "goal");
         const RouteOptions o = options_from(options);
@@ -206,7 +208,8 @@ void bind_route(py::module_& m) {
         RouteResult r;
         {
           py::gil_scoped_release release;
-          r = route::find_route(g, obstacles.data, obstacles.rows, s.data(), t.data(), o, prog.get());
+          r = route::find_route(g, obstacles.data, obstacles.rows, s.data(), t.data(), o, prog.get(),
+                                surface.data, surface.rows);
         }
         if (raise_errors) throw_if_failed(r);
         py::dict out = paths_dict(std::move(r.paths));
@@ -229,9 +232,11 @@ void bind_route(py::module_& m) {
       },
       py::arg("graph"), py::arg("obstacle_points"), py::arg("start"), py::arg("goal"),
       py::arg("options") = py::dict(), py::arg("raise_errors") = true, py::arg("progress") = py::none(),
+      py::arg("walk_surface_points") = py::none(),
       "Method §4.2: snap start/goal (float32 (3,)), choose the path by Eq. 1 (DFS and/or A*/Yen)\n"
       "under the constraints, smooth the trajectory S^O. graph: mapping of NavGraph arrays;\n"
-      "obstacle_points: (M, 3) float32 or None; options: dict of RouteOptions fields.\n"
+      "obstacle_points: (M, 3) float32 or None; walk_surface_points: (K, 3) float32 or None;\n"
+      "options: dict of RouteOptions fields.\n"
       "Raises RouteError when unreachable (raise_errors=False returns failure/message instead).");
 
   m.def(

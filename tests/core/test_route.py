@@ -312,3 +312,27 @@ def test_bad_options_and_arrays_are_parameter_errors():
         asiswalk.find_route(missing, (0, 0, 0), (8, 6, 0))
     with pytest.raises(asiswalk.ParameterError):
         asiswalk.find_route(g, (0, 0, 0), (8, 6, 0), obstacle_points=np.zeros((4, 2)))
+
+
+def test_a_room_corner_is_on_the_walk_surface_though_far_from_the_medial_nodes():
+    # A 6 x 5 m room whose medial graph is one chain along y = 2.5; its floor is sampled
+    # every 0.1 m. The corner (0.2, 0.2) is 2.3 m from the chain but on the floor.
+    b = GraphBuilder()
+    a, e = b.node(1.0, 2.5, 0, 2.4), b.node(5.0, 2.5, 0, 2.4)
+    b.chain(a, e, 0.3, 2.4)
+    g = b.build()
+    xs, ys = np.meshgrid(np.arange(0, 6.0001, 0.1), np.arange(0, 5.0001, 0.1))
+    floor = np.column_stack([xs.ravel(), ys.ravel(), np.zeros(xs.size)]).astype(np.float32)
+    r = asiswalk.find_route(g, (0.2, 0.2, 0.0), (5.0, 2.5, 0.0), {"with_trajectory": False},
+                            walk_surface_points=floor)
+    assert r.start_node == a and r.start_distance_m == pytest.approx(np.hypot(0.8, 2.3), abs=1e-4)
+    with pytest.raises(asiswalk.RouteError) as info:   # measured to the nodes: too far
+        asiswalk.find_route(g, (0.2, 0.2, 0.0), (5.0, 2.5, 0.0))
+    assert info.value.reason == "start_off_surface"
+    with pytest.raises(asiswalk.RouteError) as info:   # 1.5 m beyond the floor's edge
+        asiswalk.find_route(g, (-1.5, 2.5, 0.0), (5.0, 2.5, 0.0), walk_surface_points=floor)
+    assert info.value.reason == "start_off_surface" and "walk-surface point is 1.50 m" in str(info.value)
+    with pytest.raises(asiswalk.RouteError) as info:   # on the floor, but no node within 1 m
+        asiswalk.find_route(g, (0.2, 0.2, 0.0), (5.0, 2.5, 0.0), {"node_reach_m": 1.0},
+                            walk_surface_points=floor)
+    assert "no usable graph node" in str(info.value)

@@ -66,7 +66,8 @@ class RouteOptions:
     margin_m: float = 0.1              # clearance kept beyond the half width, [0, 2]
     half_width_m: float = 0.25         # half the body's width, [0, 2]
     method: str = "auto"               # "auto" (DFS, A* if bound hit), "dfs", "astar"
-    max_snap_distance_m: float = 1.0   # start/goal farther than this from every node: error
+    max_snap_distance_m: float = 1.0   # start/goal farther than this from the walk surface: error
+    node_reach_m: float = 4.0          # with walk-surface points: nodes tried up to this far
     step_free_max_rise_m: float = 0.02 # level change tolerated step-free (a sill)
     open_radius_m: float = 1.5         # node radius with narrowness 0
     tight_radius_m: float = 0.3        # node radius with narrowness 1
@@ -205,6 +206,26 @@ def graph_arrays(graph) -> dict:
     return out
 
 
+def _points3(points, name):
+    arr = np.ascontiguousarray(points, dtype=np.float32)
+    if arr.size == 0:
+        arr = arr.reshape(0, 3)
+    if arr.ndim != 2 or arr.shape[1] != 3:
+        raise ParameterError(f"{name}: expected an (M, 3) array, got shape {arr.shape}",
+                             parameter=name)
+    return arr
+
+
+def _walk_surface_points(model, walk_surface_points):
+    """The model's walk-surface points (points with point_surface >= 0), or the given ones."""
+    if walk_surface_points is not None:
+        return _points3(walk_surface_points, "walk_surface_points")
+    points, labels = getattr(model, "points", None), getattr(model, "point_surface", None)
+    if points is None or labels is None:
+        return None
+    return _points3(np.asarray(points)[np.asarray(labels) >= 0], "walk_surface_points")
+
+
 def _graph_and_obstacles(model, obstacle_points):
     if hasattr(model, "nav_graph"):  # an EnvironmentModel
         graph = model.nav_graph
@@ -212,14 +233,7 @@ def _graph_and_obstacles(model, obstacle_points):
             obstacle_points = getattr(model, "obstacle_points", None)
     else:
         graph = model
-    obstacles = None
-    if obstacle_points is not None:
-        obstacles = np.ascontiguousarray(obstacle_points, dtype=np.float32)
-        if obstacles.size == 0:
-            obstacles = obstacles.reshape(0, 3)
-        if obstacles.ndim != 2 or obstacles.shape[1] != 3:
-            raise ParameterError(f"obstacle_points: expected an (M, 3) array, got shape "
-                                 f"{obstacles.shape}", parameter="obstacle_points")
+    obstacles = None if obstacle_points is None else _points3(obstacle_points, "obstacle_points")
     return graph_arrays(graph), obstacles
 
 
@@ -246,11 +260,13 @@ def _ranked(d: dict) -> RoutePath:
 
 
 def find_route(model, start, goal, options=None, *, obstacle_points=None,
-               progress: Optional[Callable] = None) -> Route:
+               walk_surface_points=None, progress: Optional[Callable] = None) -> Route:
     """Method §4.2 on ``model`` (an EnvironmentModel, or a navigation graph given as a
     NavGraph-like object or a dict of its arrays, with ``obstacle_points`` (M,3) for the
     trajectory's clearance). ``start``/``goal``: (x, y, z) in the model's local frame.
-    ``options``: RouteOptions, a dict of its fields, or None.
+    ``options``: RouteOptions, a dict of its fields, or None. "Off the walk surface" is
+    measured to the walk-surface points (an EnvironmentModel's points with point_surface >= 0,
+    or ``walk_surface_points`` (K,3)), else to the graph nodes.
 
     Raises RouteError (``reason`` says which) when a point is off the walk surface or
     inside a wall, or when start and goal are not connected (the components are named);
@@ -264,7 +280,8 @@ def find_route(model, start, goal, options=None, *, obstacle_points=None,
     if progress is not None and not callable(progress):
         raise ParameterError("progress: expected a callable(fraction, stage) or None",
                              parameter="progress")
-    d = native.find_route(graph, obstacles, s, g, opts.to_native(), False, progress)
+    surface = _walk_surface_points(model, walk_surface_points)
+    d = native.find_route(graph, obstacles, s, g, opts.to_native(), False, progress, surface)
     if d["failure"] != "none":
         raise RouteError(d["message"], reason=d["failure"], start_component=d["start_component"],
                          goal_component=d["goal_component"],

@@ -49,13 +49,25 @@ std::string exclusion(const env::NavGraph& g, std::int32_t v, const RouteConstra
 }
 
 bool snap_end(const env::NavGraph& g, const AllowedGraph& allowed, const float* obstacles, std::size_t m,
-              const float* point, const RouteOptions& o, bool is_start, SnapResult& snap, RouteResult& r) {
-  snap = snap_to_graph(g, allowed.node_ok.data(), obstacles, m, point, o.snap);
+              const float* surface, std::size_t k, const float* point, const RouteOptions& o, bool is_start,
+              SnapResult& snap, RouteResult& r) {
+  snap = snap_to_graph(g, allowed.node_ok.data(), obstacles, m, point, o.snap, surface, k);
   const std::string who = is_start ? "start" : "goal";
   switch (snap.outcome) {
     case SnapOutcome::Snapped: return true;
     case SnapOutcome::OffSurface:
       r.failure = is_start ? RouteFailure::StartOffSurface : RouteFailure::GoalOffSurface;
+      if (surface && k > 0 && snap.surface_distance_m <= o.snap.max_distance_m) {
+        r.message = who + " " + xyz(point) + " is on the walk surface but no usable graph node is within " +
+                    "node_reach_m = " + num(o.snap.node_reach_m) + " m of it";
+        return false;
+      }
+      if (surface && k > 0) {
+        r.message = who + " " + xyz(point) + " is not on a walk surface: the nearest walk-surface point is " +
+                    num(snap.surface_distance_m) + " m away, more than max_snap_distance_m = " +
+                    num(o.snap.max_distance_m);
+        return false;
+      }
       r.message = who + " " + xyz(point) + " is not on a walk surface: the nearest graph node" +
                   (snap.nearest_node >= 0
                        ? " (" + std::to_string(snap.nearest_node) + " at " +
@@ -83,7 +95,8 @@ bool snap_end(const env::NavGraph& g, const AllowedGraph& allowed, const float* 
 }  // namespace
 
 RouteResult find_route(const env::NavGraph& g, const float* obstacles, std::size_t m, const float start[3],
-                       const float goal[3], const RouteOptions& o, Progress* progress) {
+                       const float goal[3], const RouteOptions& o, Progress* progress,
+                       const float* surface, std::size_t k) {
   check_nav_graph(g);
   check_preference(o.preference);
   if (o.k_alternatives < 0 || o.k_alternatives > 99) throw ParameterError("k_alternatives", "must be in [0, 99]");
@@ -91,8 +104,8 @@ RouteResult find_route(const env::NavGraph& g, const float* obstacles, std::size
   if (!(o.time_limit_s > 0)) throw ParameterError("time_limit_s", "must be > 0 s");
   RouteResult r;
   const AllowedGraph allowed = apply_constraints(g, o.constraints);
-  if (!snap_end(g, allowed, obstacles, m, start, o, true, r.start, r) ||
-      !snap_end(g, allowed, obstacles, m, goal, o, false, r.goal, r))
+  if (!snap_end(g, allowed, obstacles, m, surface, k, start, o, true, r.start, r) ||
+      !snap_end(g, allowed, obstacles, m, surface, k, goal, o, false, r.goal, r))
     return r;
   report(progress, 0.05, "snap");
   const std::int32_t s = r.start.node, t = r.goal.node;

@@ -50,9 +50,13 @@ struct RouteResult {
   TrajectoryResult trajectory;               // along paths[0] (empty when failed or disabled)
 };
 
+// obstacle_points: M x 3 walls/obstacles; surface_points: K x 3 walk-surface points (both
+// may be null with count 0; without surface points "off the walk surface" is measured to
+// the nodes).
 RouteResult find_route(const env::NavGraph& graph, const float* obstacle_points,
                        std::size_t obstacle_count, const float start[3], const float goal[3],
-                       const RouteOptions& options, Progress* progress = nullptr);
+                       const RouteOptions& options, Progress* progress = nullptr,
+                       const float* surface_points = nullptr, std::size_t surface_count = 0);
 
 // Throws RouteError(result.failure, result.message) when the route failed.
 void throw_if_failed(const RouteResult& result);

@@ -329,7 +329,7 @@ TrajectoryResult walking_trajectory(const env::NavGraph& g, const std::int32_t* 
   for (double rr : raw.r) r_max = std::max(r_max, rr);
   const ObstacleField field(obstacles, m, raw, r_max + c + 1.0, o.obstacle_band_low_m, o.obstacle_band_high_m);
   LocalObstacles near_samples(field, N, c, 0.3);
-  const double window = 1.0;  // metres of S^O searched around a sample's last nearest point
+  const double window = 2.0;  // metres of S^O searched around a sample's last nearest point
   auto near_of = [&](double px, double py, double s_prev) {
     return nearest_on(raw, px, py, s_prev - window, s_prev + window);
   };

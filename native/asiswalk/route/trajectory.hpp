@@ -30,7 +30,8 @@ struct TrajectoryOptions {
   float obstacle_band_low_m = 0.25f; // metres above the local surface from which points count
   float obstacle_band_high_m = 2.0f; // ... up to which (> low): the body's height band
   float curvature_weight_m2 = 0.5f;  // w_c, m^2, >= 0: larger rounds corners more widely
-  float fidelity_weight = 0.01f;     // w_a, 1/m^2, >= 0: pull toward the initial S^O
+  float fidelity_weight = 1.0f;      // w_a, 1/m^2, >= 0: pull toward the initial S^O (keeps the
+                                     // first solves near the corridor; 0.01 hugs walls)
   std::int32_t iterations = 20;      // [1, 1000]: penalty iterations
 };
 
