@@ -6,7 +6,7 @@ in order.
 import importlib
 
 # Modules whose CLASSES are registered, in order (panels after operators).
-_MODULES = ("operators_scan", "panels", "menus", "operators_environment", "operators_route")
+_MODULES = ("operators_scan", "panels", "menus", "operators_environment", "operators_route", "armature")
 
 
 def _modules():
