@@ -1,6 +1,7 @@
 """Build Environment: the thin operator over ``asiswalk.core.build_environment`` on an
 imported scan, and the sidebar panel listing the model's surfaces, flights and ramps."""
 import os
+import threading
 import traceback
 import types
 
@@ -45,6 +46,45 @@ def build_with_progress(context, scan_object, options=None):
         _set_status(context, None)
 
 
+class BuildJob:
+    """build_environment of a scan on a worker thread (the native build releases the GIL),
+    so the UI stays live: the modal operator polls ``fraction``/``stage`` on a timer and
+    ``cancel()`` makes the next progress call return False (CancelledError)."""
+
+    def __init__(self, scan_object, options=None):
+        self.scan_name = scan_object.name
+        self.cloud = types.SimpleNamespace(positions=display.scan_positions(scan_object),
+                                           origin=display.scan_origin(scan_object))
+        self.options = options
+        self.fraction, self.stage = 0.0, "starting"
+        self.model, self.error = None, None
+        self._cancel = False
+        self.thread = threading.Thread(target=self._run, name="asiswalk environment",
+                                       daemon=True)
+
+    def _progress(self, fraction, stage):
+        self.fraction, self.stage = float(fraction), str(stage)
+        return not self._cancel
+
+    def _run(self):
+        from ..core.environment import build_environment
+        try:
+            self.model = build_environment(self.cloud, self.options, self._progress)
+        except BaseException as exc:  # noqa: BLE001 - handed to the main thread
+            self.error = exc
+
+    def start(self):
+        self.thread.start()
+        return self
+
+    def cancel(self):
+        self._cancel = True
+
+    @property
+    def done(self):
+        return not self.thread.is_alive()
+
+
 class ASISWALK_OT_build_environment(bpy.types.Operator):
     """Build the environment model (walk surfaces, stairs, ramps, navigation graph) of the
     active scan and show it in a collection "asiswalk environment <scan>\""""
@@ -64,16 +104,80 @@ class ASISWALK_OT_build_environment(bpy.types.Operator):
     def poll(cls, context):
         return is_scan(context.active_object)
 
-    def execute(self, context):
+    def _check(self, context):
         scan = context.active_object
         if not is_scan(scan):
             self.report({"ERROR"}, "Build Environment: the active object is not an imported scan")
-            return {"CANCELLED"}
+            return None
         if len(scan.data.vertices) == 0:
             self.report({"ERROR"}, "Build Environment: scan %r has no points" % scan.name)
+            return None
+        return scan
+
+    def execute(self, context):
+        scan = self._check(context)
+        if scan is None:
             return {"CANCELLED"}
         try:
             model = build_with_progress(context, scan)
+        except AsiswalkError as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        except Exception as exc:  # noqa: BLE001 - a bug: one line here, the trace in the console
+            traceback.print_exc()
+            self.report({"ERROR"}, "Build Environment failed unexpectedly (%s: %s); the system "
+                        "console has the details" % (type(exc).__name__, exc))
+            return {"CANCELLED"}
+        return self._finish(context, scan, model)
+
+    # Interactive: the build runs on a thread, progress on a timer, Esc cancels.
+    def invoke(self, context, event):
+        if bpy.app.background or context.window is None:
+            return self.execute(context)
+        scan = self._check(context)
+        if scan is None:
+            return {"CANCELLED"}
+        self._job = BuildJob(scan).start()
+        wm = context.window_manager
+        wm.progress_begin(0, 1000)
+        self._timer = wm.event_timer_add(0.1, window=context.window)
+        wm.modal_handler_add(self)
+        return {"RUNNING_MODAL"}
+
+    def _end_modal(self, context):
+        wm = context.window_manager
+        wm.event_timer_remove(self._timer)
+        wm.progress_end()
+        _set_status(context, None)
+
+    def modal(self, context, event):
+        job = self._job
+        if event.type == "ESC":
+            job.cancel()
+        if event.type != "TIMER":
+            return {"PASS_THROUGH"}
+        if not job.done:
+            context.window_manager.progress_update(int(max(0.0, min(1.0, job.fraction)) * 1000))
+            _set_status(context, "asiswalk: environment of %s: %s %d%% (Esc cancels)"
+                        % (job.scan_name, job.stage, int(job.fraction * 100)))
+            return {"RUNNING_MODAL"}
+        self._end_modal(context)
+        scan = bpy.data.objects.get(job.scan_name)
+        if isinstance(job.error, AsiswalkError):
+            self.report({"ERROR"}, str(job.error))
+            return {"CANCELLED"}
+        if job.error is not None:
+            self.report({"ERROR"}, "Build Environment failed unexpectedly (%s: %s)"
+                        % (type(job.error).__name__, job.error))
+            return {"CANCELLED"}
+        if scan is None:
+            self.report({"ERROR"}, "Build Environment: scan %r was removed during the build"
+                        % job.scan_name)
+            return {"CANCELLED"}
+        return self._finish(context, scan, job.model)
+
+    def _finish(self, context, scan, model):
+        try:
             path = display.default_model_path(scan) if self.save_model else ""
             if path:
                 model.save(bpy.path.abspath(path))

@@ -194,3 +194,20 @@ def test_preview_render_shows_surfaces_graph_and_red_tread_boundaries(sample, tm
     white = rgb.min(axis=2) > 0.75
     assert red.sum() > 20 and white.sum() > 20
     assert [o.name for o in bpy.data.objects] == ["asiswalk preview camera"]   # no leftovers
+
+
+def test_build_job_on_a_thread_gives_the_same_model_and_can_be_cancelled(sample):
+    from asiswalk.blender.operators_environment import BuildJob
+    from asiswalk.core.errors import CancelledError
+    cloud, model = sample
+    scan = scan_import.create_point_cloud_object(bpy.context.scene.collection, cloud, NAME)
+    job = BuildJob(scan).start()
+    job.thread.join(120)
+    assert job.done and job.error is None
+    np.testing.assert_array_equal(job.model.nav_graph.node_position,
+                                  model.nav_graph.node_position)
+    assert job.fraction == pytest.approx(1.0, abs=0.05)
+    stopped = BuildJob(scan)
+    stopped.cancel()                      # Esc before the first progress report
+    stopped.start().thread.join(120)
+    assert isinstance(stopped.error, CancelledError) and stopped.model is None
