@@ -1,6 +1,8 @@
 """The Blender-free layer: numpy in, numpy out, over the native module."""
 from .errors import (AsiswalkError, CancelledError, FormatError, InputFileError,
                      ModelFormatError, MotionFormatError, ParameterError, ScanFormatError)
+from .errors import RouteError
+from .route import Route, RouteOptions, RoutePath, find_route  # method §4.2
 from .scan import PointCloud, read_scan
 from . import gait_synthesis_steps  # method §4.3 blocks A7-A12 (numpy over the native core)
 from .motion import Motion, read_bvh, write_bvh  # BVH motion capture, Z up metres
@@ -22,4 +24,5 @@ __all__ = [
     "GaitAnalysis", "analyse_gait",
     "voxel_downsample", "estimate_normals", "WalkSurfaceOptions", "extract_walk_surfaces",
     "ScanOptions", "simulate_scan",
+    "RouteError", "Route", "RouteOptions", "RoutePath", "find_route",
 ]
