@@ -211,3 +211,45 @@ def test_build_job_on_a_thread_gives_the_same_model_and_can_be_cancelled(sample)
     stopped.cancel()                      # Esc before the first progress report
     stopped.start().thread.join(120)
     assert isinstance(stopped.error, CancelledError) and stopped.model is None
+
+
+class FakeLayout:
+    """Records what a panel's draw() puts in its layout (panels do not draw in -b)."""
+
+    def __init__(self, log=None):
+        self.log = [] if log is None else log
+
+    def column(self, **_):
+        return self
+
+    row = box = column
+
+    def label(self, text="", **_):
+        self.log.append(text)
+
+    def operator(self, idname, **_):
+        self.log.append("op:" + idname)
+        return type("Props", (), {})()
+
+    def prop(self, data, name, **_):
+        self.log.append("prop:" + name)
+
+
+def test_environment_panel_lists_flights_and_ramps_with_dimensions(sample):
+    from asiswalk.blender.operators_environment import ASISWALK_PT_environment
+    cloud, model = sample
+    scan = scan_import.create_point_cloud_object(bpy.context.scene.collection, cloud, NAME)
+    panel = type("P", (), {"layout": FakeLayout()})()
+    ASISWALK_PT_environment.draw(panel, bpy.context)
+    assert panel.layout.log == ["op:asiswalk.build_environment"]     # nothing built yet
+    display.show_environment(bpy.context.scene, scan, model)
+    panel.layout = FakeLayout()
+    ASISWALK_PT_environment.draw(panel, bpy.context)
+    log = panel.layout.log
+    flight = model.flights[0]
+    assert "Flight 1: %d steps, width %.2f m" % (flight.step_count, flight.width) in log
+    assert any(t.startswith("Risers 0.15") or t.startswith("Risers 0.16") for t in log)
+    assert "Ramp 1: %.1f\u00b0, width %.2f m" % (model.ramps[0].angle_deg,
+                                                model.ramps[0].width) in log
+    assert "%d walk surfaces, %d points" % (len(model.surfaces),
+                                            int((model.point_surface >= 0).sum())) in log

@@ -152,3 +152,21 @@ def test_route_panel_and_settings_are_registered():
     opts = bpy.context.scene.asiswalk_route.route_options()
     assert opts.beta == (1.0, 0.0) and not opts.step_free and opts.k_alternatives == 3
     assert operators_route.route_scan(bpy.context.scene) is None
+
+
+def test_route_panel_draws_options_and_the_found_paths(scan):
+    from test_environment_ui import FakeLayout
+    settings = _add_points(TRUTH["start"], TRUTH["goal"])
+    settings.k_alternatives = 1
+    panel = type("P", (), {"layout": FakeLayout()})()
+    operators_route.ASISWALK_PT_route.draw(panel, bpy.context)
+    log = panel.layout.log
+    for prop in ("scan", "start", "goal", "beta1", "beta2", "step_free", "max_slope_deg",
+                 "min_clear_width_m", "k_alternatives"):
+        assert "prop:" + prop in log
+    assert "op:asiswalk.find_route" in log and not any(t.startswith("route") for t in log)
+    bpy.ops.asiswalk.find_route()
+    panel.layout = FakeLayout()
+    operators_route.ASISWALK_PT_route.draw(panel, bpy.context)
+    paths = [t for t in panel.layout.log if t.startswith("route")]
+    assert len(paths) == 2 and paths[0].startswith("route path (cost")
