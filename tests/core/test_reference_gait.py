@@ -2,8 +2,8 @@
 as a clean level walk, and the gait-quality metrics (core/gait_quality.py) it is measured with.
 
 Figures the script printed when the asset was made (see assets/reference_gait.README.md):
-contact-point slide <= 0.01 mm per stance, sole penetration 0.003 mm, no DOF outside its ROM,
-mean |difference| from the Pinzone means: hip flexion 0.57 deg, knee 0.42 deg, ankle 0.59 deg.
+contact-point slide <= 0.01 mm per stance, sole penetration 0.004 mm, no DOF outside its ROM,
+mean |difference| from the Pinzone means: hip flexion 0.71 deg, knee 0.58 deg, ankle 0.70 deg.
 """
 import importlib.util
 from pathlib import Path
