@@ -19,7 +19,8 @@ from asiswalk.core.gait_quality import foot_contact, sole_penetration, stance_sl
 ROOT = Path(__file__).resolve().parents[2]
 ASSET = ROOT / "assets" / "reference_gait.bvh"
 RIG = {n: n for n in ("pelvis", "hip_l", "knee_l", "ankle_l", "toe_l", "hip_r", "knee_r", "ankle_r",
-                      "toe_r", "lumbar", "thorax", "neck")}
+                      "toe_r", "lumbar", "thorax", "neck", "shoulder_l", "elbow_l", "wrist_l",
+                      "shoulder_r", "elbow_r", "wrist_r")}
 
 
 @pytest.fixture(scope="module")
@@ -60,9 +61,26 @@ def test_reference_gait_stance_feet_do_not_slide(reference):
     assert feet[:, :, 2].min() > -0.001
 
 
+def test_reference_gait_arm_swing(reference):
+    """Perry & Burnfield ch. 8: each shoulder swings through ~30 deg, most extended (24 deg)
+    at its own side's heel strike, the two arms half a cycle apart."""
+    _, dofs, _ = reference
+    cycle = 120.0 / 113.0 * 120.0
+    for side, shift in (("l", 0.0), ("r", 0.5)):
+        sh = dofs[:, DOF_NAMES.index(f"shoulder_{side}_flexion")]
+        assert sh.max() - sh.min() == pytest.approx(30.0, abs=0.5)
+        assert sh.min() == pytest.approx(-24.0, abs=0.5)
+        strike = int(round(((1.0 - shift) % 1.0) * cycle)) + int(round(cycle))  # a heel strike of that side
+        assert sh[strike] < -23.0
+
+
 def test_reference_gait_within_rom(reference):
     body, dofs, _ = reference
-    assert core.DhmMotion(body, dofs, 1 / 120).out_of_rom() == {}
+    # elbows at 0 and shoulders at 0 adduction sit on their ROM limits; the retarget reads
+    # them back within +-3e-5 deg (BVH text rounding), so allow 1e-3 deg
+    for i, d in enumerate(core.dof_table()):
+        if d["kind"] == "rotation":
+            assert d["min"] - 1e-3 <= dofs[:, i].min() and dofs[:, i].max() <= d["max"] + 1e-3, d["name"]
 
 
 def test_reference_gait_follows_pinzone_curves(reference, shared_data):
