@@ -61,6 +61,18 @@ def test_reference_gait_stance_feet_do_not_slide(reference):
     assert feet[:, :, 2].min() > -0.001
 
 
+def test_reference_gait_swing_clearance(reference):
+    """Mid swing (70-90 % of each foot's cycle) every foot point is >= 1 cm up (the script's
+    SWING_CLEARANCE; minimum toe clearance 1.29 cm in Winter 1992)."""
+    body, dofs, _ = reference
+    _, feet = body.pose(dofs)
+    phase = np.arange(len(dofs)) / (120.0 / 113.0 * 120.0)
+    for s, shift in ((0, 0.0), (1, 0.5)):
+        mid = (np.mod(phase + shift, 1.0) > 0.7) & (np.mod(phase + shift, 1.0) < 0.9)
+        assert mid.sum() > 50
+        assert feet[mid, 6 * s:6 * s + 6, 2].min() > 0.0099
+
+
 def test_reference_gait_arm_swing(reference):
     """Perry & Burnfield ch. 8: each shoulder swings through ~30 deg, most extended (24 deg)
     at its own side's heel strike, the two arms half a cycle apart."""
