@@ -13,12 +13,14 @@ from .cloud_ops import estimate_normals, voxel_downsample  # method §3.1
 from .walk_surface import WalkSurfaceOptions, extract_walk_surfaces  # method §3.2
 from .scanner_sim import ScanOptions, simulate_scan  # simulated scans (tests, demos)
 from .environment import EnvironmentModel, build_environment  # method §3
+from .gait_quality import SlideResult, foot_contact, sole_penetration, stance_slide
 
 __all__ = [
     "AsiswalkError", "CancelledError", "FormatError", "InputFileError", "ModelFormatError",
     "MotionFormatError", "ParameterError", "ScanFormatError",
     "PointCloud", "read_scan",
     "EnvironmentModel", "build_environment",
+    "SlideResult", "foot_contact", "sole_penetration", "stance_slide",
     "gait_synthesis_steps",
     "Motion", "read_bvh", "write_bvh", "Body", "dof_table", "DhmMotion", "retarget",
     "GaitAnalysis", "analyse_gait",
