@@ -10,8 +10,12 @@ from asiswalk.core.route import graph_arrays, route_paths, walking_trajectory
 from route_graphs import STAIR, RAMP, GraphBuilder, l_corridor, wall
 
 
-def band_clearance(positions, surface, obstacles, lo=0.25, hi=2.0):
-    """Min plan distance from each sample to obstacle points in its body band."""
+def band_clearance(positions, surface, obstacles, lo=0.25, hi=2.0, under=None):
+    """Min plan distance from each sample to obstacle points in its body band. ``under``:
+    optional (M,) walk-surface z under each obstacle point; a point then also has to stand
+    ``lo`` above it (the treads and risers of a flight are not obstacles)."""
+    if under is not None:
+        obstacles = obstacles[obstacles[:, 2] - under >= lo]
     best = np.inf
     for p, z in zip(positions, surface):
         sel = obstacles[(obstacles[:, 2] - z >= lo) & (obstacles[:, 2] - z <= hi)]

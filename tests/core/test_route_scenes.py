@@ -26,6 +26,14 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 COARSE = ScanOptions(horizontal_step_deg=0.4, vertical_step_deg=0.4)
 
 
+def true_floor(flight, x):
+    """z of the stairs scene's floor under plan x (bottom landing, treads, top landing)."""
+    z = np.where(x < flight["start"], flight["bottom_z"], flight["top_z"])
+    for tread in flight["treads"]:
+        z = np.where((x >= tread["start"]) & (x < tread["end"]), tread["z"], z)
+    return z
+
+
 def model_of(scene):
     return asiswalk.build_environment(simulate_scan(scene, options=COARSE).positions)
 
@@ -70,6 +78,16 @@ def test_stairs_scan_climbs_and_step_free_refuses(stairs):
     assert np.all(np.diff(r.surface_height) >= -0.01)
     np.testing.assert_allclose(r.positions[:, 2] - r.surface_height, 0.9, atol=1e-4)
     assert np.any(model.nav_graph.node_kind[r.path] == 2)   # over stair treads
+    # Clear of the side walls by half width + margin (0.35 m), judged against the scene's
+    # true floor under each point: the flight's own treads and risers, up to a riser above
+    # a sample on the pitch line, are walk surface, not obstacles.
+    obstacles = np.asarray(model.obstacle_points)
+    clear = band_clearance(r.positions, r.surface_height, obstacles,
+                           under=true_floor(t["flights"][0], obstacles[:, 0]))
+    assert clear >= 0.35 - 0.01
+    assert r.min_clearance_m >= 0.35 and r.tight_samples == 0
+    walls = obstacles[(obstacles[:, 1] < 0.02) | (obstacles[:, 1] > t["clear_width"] - 0.02)]
+    assert r.min_clearance_m <= band_clearance(r.positions, r.surface_height, walls) + 1e-3
     with pytest.raises(asiswalk.RouteError) as info:
         asiswalk.find_route(model, t["start"], t["goal"], {"step_free": True})
     assert info.value.reason == "disconnected" and info.value.separated_by_constraints

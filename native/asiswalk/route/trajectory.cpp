@@ -116,11 +116,17 @@ void banded_cholesky_solve(std::vector<double>& a, std::size_t n, std::size_t p,
 }
 
 // Wall/obstacle points near the route that lie in the body's height band, in a plan kd-tree.
+// A point is in a sample's band when its height above the sample's surface is in
+// [band_lo, band_hi] AND it stands at least band_lo above the route's own surface under
+// the point (S^O's surface z at the point's nearest plan position). The second test keeps
+// the treads, nosings and riser faces of the flight being climbed out: seen from a sample
+// on the pitch line they are up to a riser higher, hence in the band, yet they are walk
+// surface, not an obstacle. Walls, handrails and bins beside the route stand above it.
 class ObstacleField {
  public:
   ObstacleField(const float* pts, std::size_t m, const Polyline& raw, double reach, double band_lo,
                 double band_hi)
-      : band_lo_(band_lo), band_hi_(band_hi) {
+      : raw_(raw), band_lo_(band_lo), band_hi_(band_hi) {
     double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
     for (const auto& q : raw.p)
       for (int d = 0; d < 3; ++d) { lo[d] = std::min(lo[d], q[d]); hi[d] = std::max(hi[d], q[d]); }
@@ -157,26 +163,34 @@ class ObstacleField {
     index_ = std::make_unique<env::KdIndex<2>>(local_.data(), local_.size() / 4, 4);
   }
   bool empty() const { return local_.empty(); }
-  // Plan positions (x, y pairs) of the band points within `radius` of (x, y).
-  void gather(double x, double y, double surface_z, double radius, std::vector<float>& xy) const {
+  // Row k in the band of a sample with surface height surface_z at S^O arc length s.
+  bool in_band(std::size_t k, double surface_z, double s) const {
+    if (local_[4 * k + 3] - surface_z < band_lo_ || local_[4 * k + 2] - surface_z > band_hi_) return false;
+    if (local_[4 * k + 3] - surface_z >= band_lo_ + kMaxRise) return true;  // clearly above any tread near
+    const Near under = nearest_on(raw_, local_[4 * k], local_[4 * k + 1], s - kWindow, s + kWindow);
+    return local_[4 * k + 3] - under.z >= band_lo_;
+  }
+  // Plan positions (x, y pairs) of the band points within `radius` of (x, y); s: the
+  // sample's arc length on S^O.
+  void gather(double x, double y, double surface_z, double s, double radius, std::vector<float>& xy) const {
     xy.clear();
     if (local_.empty()) return;
     const float q[2] = {static_cast<float>(x), static_cast<float>(y)};
     index_->within(q, static_cast<float>(radius), found_);
     for (const auto& [k, d] : found_) {
-      if (local_[4 * k + 3] - surface_z < band_lo_ || local_[4 * k + 2] - surface_z > band_hi_) continue;
+      if (!in_band(k, surface_z, s)) continue;
       xy.push_back(local_[4 * k]);
       xy.push_back(local_[4 * k + 1]);
     }
   }
   // Nearest point within `radius` (plan) whose height above `surface_z` is in the band;
   // its distance, or +inf when there is none.
-  double nearest(double x, double y, double surface_z, double radius, double& ox, double& oy) const {
+  double nearest(double x, double y, double surface_z, double s, double radius, double& ox, double& oy) const {
     if (local_.empty()) return std::numeric_limits<double>::infinity();
     const float q[2] = {static_cast<float>(x), static_cast<float>(y)};
     index_->within(q, static_cast<float>(radius), found_);
     for (const auto& [k, d] : found_) {
-      if (local_[4 * k + 3] - surface_z < band_lo_ || local_[4 * k + 2] - surface_z > band_hi_) continue;
+      if (!in_band(k, surface_z, s)) continue;
       ox = local_[4 * k];
       oy = local_[4 * k + 1];
       return std::hypot(x - ox, y - oy);
@@ -185,6 +199,11 @@ class ObstacleField {
   }
 
  private:
+  // A point more than this above the sample's band floor is above S^O's surface under it
+  // too (S^O's z rises less than 1 m within the 0.35 + 0.5 m plan search radius).
+  static constexpr double kMaxRise = 1.0;
+  static constexpr double kWindow = 2.0;  // metres of S^O searched for the surface under a point
+  const Polyline& raw_;
   double band_lo_, band_hi_;
   std::vector<float> local_;  // x, y, z_min, z_max
   std::unique_ptr<env::KdIndex<2>> index_;
@@ -208,12 +227,12 @@ class LocalObstacles {
 
   // Nearest band point within c of (x, y) for sample i (surface height z): its distance
   // (+inf if none) and position.
-  double nearest(std::size_t i, double x, double y, double z, double& ox, double& oy) {
+  double nearest(std::size_t i, double x, double y, double z, double s, double& ox, double& oy) {
     if (field_.empty() || c_ <= 0) return std::numeric_limits<double>::infinity();
     List& l = lists_[i];
     if (!l.built || std::hypot(x - l.x, y - l.y) > slack_ || std::fabs(z - l.z) > 0.05) {
       l = List{true, x, y, z, {}};
-      field_.gather(x, y, z, c_ + slack_, l.xy);
+      field_.gather(x, y, z, s, c_ + slack_, l.xy);
     }
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < l.xy.size(); k += 2) {
@@ -247,7 +266,7 @@ int constraints_at(std::size_t i, double x, double y, const Near& q, double c, L
     out[count++] = Plane{dx / d, dy / d, q.x + delta * dx / d, q.y + delta * dy / d};
   }
   double ox = 0, oy = 0;
-  if (std::isfinite(obstacles.nearest(i, x, y, q.z, ox, oy))) {
+  if (std::isfinite(obstacles.nearest(i, x, y, q.z, q.s, ox, oy))) {
     double nx = q.x - ox, ny = q.y - oy, nn = std::hypot(nx, ny);
     if (nn < 1e-9) { nx = x - ox; ny = y - oy; nn = std::hypot(nx, ny); }
     if (nn < 1e-9) { nx = 1; ny = 0; nn = 1; }
@@ -470,7 +489,7 @@ TrajectoryResult walking_trajectory(const env::NavGraph& g, const std::int32_t* 
   for (std::size_t k = 0; k < M; ++k) {
     const Near q = near_of(out[k][0], out[k][1], out_s[k]);
     double ox, oy;
-    const double d = field.nearest(out[k][0], out[k][1], q.z, c + 0.5, ox, oy);
+    const double d = field.nearest(out[k][0], out[k][1], q.z, q.s, c + 0.5, ox, oy);
     if (!std::isfinite(d)) continue;
     if (d < c - 1e-4) ++r.tight_samples;
     r.min_clearance_m = std::min(r.min_clearance_m, static_cast<float>(d));

@@ -4,7 +4,10 @@
 // chosen path, then smoothed by an optimisation (the paper cites [6]; ours):
 //   minimise  sum |p_i+1 - p_i|^2 / h  +  w_c sum |p_i-1 - 2 p_i + p_i+1|^2 / h^3
 //           + w_a sum h |p_i - a_i|^2                 (length, curvature, fidelity)
-//   subject to  plan distance to every wall/obstacle point in the body band >= c,
+//   subject to  plan distance to every wall/obstacle point in the body band >= c
+//               (band: height above the sample's surface in [low, high] and at least
+//               `low` above S^O's surface under the point, so the treads and risers of the
+//               flight being walked are not obstacles; walls, handrails, bins are),
 //               plan distance to S^O <= r(q) - c      (stay in the tube of node discs)
 // over plan positions p_i sampled every h = max(spacing, 0.2 m) along S^O (a_i: the
 // sample on S^O, q: the nearest point of S^O, r(q): the node radius interpolated
@@ -27,7 +30,8 @@ struct TrajectoryOptions {
   float spacing_m = 0.1f;            // metres, [0.01, 5]: distance between output samples
   float half_width_m = 0.25f;        // metres, [0, 2]: half the body's width (shoulders)
   float margin_m = 0.1f;             // metres, [0, 2]: extra clearance kept from obstacles
-  float obstacle_band_low_m = 0.25f; // metres above the local surface from which points count
+  float obstacle_band_low_m = 0.25f; // metres above the sample's surface (and above the route's
+                                     // surface under the point) from which points count
   float obstacle_band_high_m = 2.0f; // ... up to which (> low): the body's height band
   float curvature_weight_m2 = 0.5f;  // w_c, m^2, >= 0: larger rounds corners more widely
   float fidelity_weight = 1.0f;      // w_a, 1/m^2, >= 0: pull toward the initial S^O (keeps the
