@@ -154,6 +154,49 @@ TEST_CASE("stairs: the trajectory follows the surface height") {
   for (std::size_t k = 1; k < n; ++k) CHECK(t.surface_height[k] >= t.surface_height[k - 1] - 1e-6f);
 }
 
+TEST_CASE("stairs: the flight's own risers and nosings are no obstacle, walls and a post on a tread are") {
+  // Treads every 0.3 m rising 0.17 m along +x between walls at y = +-0.6; the risers span
+  // the full width, so their tops (up to 0.28 m above a sample on the pitch line 0.35 m
+  // before them) would leave no clear path were they obstacles.
+  test::GraphBuilder gb;
+  std::int32_t prev = gb.node(0, 0, 0, 0.6f);
+  for (int k = 1; k <= 6; ++k) {
+    const std::int32_t id = gb.node(0.3f * k, 0, 0.17f * k, 0.6f, env::NodeKind::StairTread);
+    gb.edge(prev, id);
+    prev = id;
+  }
+  const auto g = gb.build();
+  std::vector<std::int32_t> path{0, 1, 2, 3, 4, 5, 6};
+  std::vector<float> pts, walls, post;
+  for (int k = 1; k <= 6; ++k)  // riser k at x = 0.3 k - 0.15, from z = 0.17 (k - 1) to 0.17 k
+    for (float y = -0.6f; y <= 0.6f; y += 0.05f)
+      for (int j = 0; j <= 4; ++j) pts.insert(pts.end(), {0.3f * k - 0.15f, y, 0.17f * (k - 1) + 0.0425f * j});
+  for (float x = -0.5f; x <= 2.2f; x += 0.05f)
+    for (float z = 0; z <= 3.0f; z += 0.1f)
+      for (float y : {-0.6f, 0.6f}) walls.insert(walls.end(), {x, y, z});
+  for (float z = 0.51f; z <= 1.5f; z += 0.05f)  // a post standing on tread 3 (x 0.75..1.05)
+    for (float d : {-0.02f, 0.02f}) post.insert(post.end(), {0.9f + d, 0.3f, z}), post.insert(post.end(), {0.9f, 0.3f + d, z});
+  pts.insert(pts.end(), walls.begin(), walls.end());
+  TrajectoryOptions o;
+  const float c = o.half_width_m + o.margin_m;
+  // Risers and walls only: the nearest obstacle is a wall, ~0.6 m away (were the risers
+  // obstacles, samples would be held exactly c behind each riser top).
+  const auto free = walking_trajectory(g, path.data(), path.size(), pts.data(), pts.size() / 3, o);
+  CHECK(free.tight_samples == 0);
+  CHECK(free.min_clearance_m > 0.55f);
+  CHECK(free.min_clearance_m == doctest::Approx(min_plan_distance(free.positions, walls, free.surface_height, 0.25f, 2.0f)).epsilon(1e-3));
+  pts.insert(pts.end(), post.begin(), post.end());
+  const auto t = walking_trajectory(g, path.data(), path.size(), pts.data(), pts.size() / 3, o);
+  CHECK(t.tight_samples == 0);
+  CHECK(t.min_clearance_m >= c - 1e-4f);
+  CHECK(min_plan_distance(t.positions, walls, t.surface_height, 0.25f, 2.0f) >= c - 1e-3);
+  const double to_post = min_plan_distance(t.positions, post, t.surface_height, 0.25f, 2.0f);
+  CHECK(to_post >= c - 1e-3);
+  CHECK(to_post < 0.5);  // the post is what the route swerves around
+  CHECK(t.min_clearance_m <= to_post + 1e-3);  // and it is reported as an obstacle
+  CHECK(t.surface_height.back() == doctest::Approx(1.02f));
+}
+
 TEST_CASE("trajectory inputs are checked") {
   auto c = test::l_corridor(3.0f, 3.0f, 1.6f);
   std::vector<std::int32_t> bad{0, 5};  // not adjacent
