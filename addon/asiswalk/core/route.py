@@ -29,25 +29,11 @@ from typing import Callable, Optional
 
 import numpy as np
 
+from .environment import NAV_GRAPH_FIELDS as _GRAPH_FIELDS
 from .errors import ParameterError, RouteError
 
 __all__ = ["RouteOptions", "RoutePath", "Route", "find_route", "walking_trajectory",
            "route_paths", "graph_arrays"]
-
-# NavGraph fields (native/asiswalk/env/nav_graph.hpp): name -> (dtype, trailing shape)
-_GRAPH_FIELDS = {
-    "node_position": (np.float32, (3,)),
-    "node_radius": (np.float32, ()),
-    "node_step_height": (np.float32, ()),
-    "node_surface": (np.int32, ()),
-    "node_kind": (np.int32, ()),
-    "node_slope_deg": (np.float32, ()),
-    "indptr": (np.int32, ()),
-    "indices": (np.int32, ()),
-    "edge_region_centroid": (np.float32, (3,)),
-    "edge_length": (np.float32, ()),
-    "edge_rise": (np.float32, ()),
-}
 
 
 @dataclass
