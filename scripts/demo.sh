@@ -32,6 +32,18 @@ if ! "$BLENDER" -b --factory-startup -P "$ROOT/blender_scripts/import_scan.py" -
   exit 1
 fi
 grep '^asiswalk:' "$LOG" || true
+say "building the environment model and a route over it (headless)"
+LOG2="$OUT/sample_environment.log"
+if ! "$BLENDER" -b --factory-startup -P "$ROOT/blender_scripts/build_environment.py" -- \
+    --scan "$SCAN" --start 0.6,0.8,0 --goal 6.2,9.24,1.66 \
+    --out "$OUT/sample_environment.blend" --render "$OUT/sample_environment.png" \
+    --overwrite > "$LOG2" 2>&1; then
+  grep '^build_environment: error' "$LOG2" >&2 || tail -n 20 "$LOG2" >&2
+  echo "demo: error: the headless environment build failed (full log: $LOG2)" >&2
+  exit 1
+fi
 say "done in $(( $(date +%s) - start )) s:"
 say "  scene:   $OUT/sample_scan.blend   (open it in Blender; the scan is the object \"sample_scan\")"
 say "  preview: $OUT/sample_scan_preview.png"
+say "  model:   $OUT/sample_environment.blend   (walk surfaces, navigation graph, stair treads, route)"
+say "  picture: $OUT/sample_environment.png"
