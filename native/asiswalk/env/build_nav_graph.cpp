@@ -1,4 +1,5 @@
 #include "asiswalk/env/build_nav_graph.hpp"
+#include "asiswalk/env/surface_members.hpp"
 
 #include <algorithm>
 #include <array>
@@ -84,20 +85,9 @@ NavGraphResult build_nav_graph(const float* points, std::size_t count,
                                const std::vector<std::uint8_t>& surface_is_tread,
                                const NavGraphOptions& o, Progress* progress) {
   validate(o);
-  if (count > 0 && (!points || !point_surface))
-    throw ParameterError("points", "null data for a non-empty cloud");
-  if (surface_count < 0) throw ParameterError("surface_count", "must be >= 0");
+  auto members = surface_members(points, point_surface, count, surface_count);
   if (!surface_is_tread.empty() && surface_is_tread.size() != std::size_t(surface_count))
     throw ParameterError("surface_is_tread", "must be empty or have surface_count entries");
-  std::vector<std::vector<std::int32_t>> members(surface_count);
-  for (std::size_t i = 0; i < count; ++i) {
-    std::int32_t s = point_surface[i];
-    if (s < -1 || s >= surface_count)
-      throw ParameterError("point_surface", "label " + std::to_string(s) + " at point " +
-                                                std::to_string(i) + " is not in [-1, " +
-                                                std::to_string(surface_count) + ")");
-    if (s >= 0 && finite3(points + 3 * i)) members[s].push_back(std::int32_t(i));
-  }
 
   // Points sorted by x, so each surface scans only the slab of Q it can see.
   std::vector<std::int32_t> by_x;

@@ -1,4 +1,5 @@
 #include "asiswalk/env/ramps.hpp"
+#include "asiswalk/env/surface_members.hpp"
 
 #include <Eigen/Dense>
 
@@ -54,20 +55,7 @@ RampsResult detect_ramps(const float* points, std::size_t count,
                          const std::int32_t* point_surface, std::int32_t surface_count,
                          const RampOptions& o, Progress* progress) {
   validate(o);
-  if (count > 0 && (!points || !point_surface))
-    throw ParameterError("points", "null data for a non-empty cloud");
-  if (surface_count < 0) throw ParameterError("surface_count", "must be >= 0");
-  std::vector<std::vector<std::int32_t>> members(surface_count);
-  for (std::size_t i = 0; i < count; ++i) {
-    std::int32_t s = point_surface[i];
-    if (s < -1 || s >= surface_count)
-      throw ParameterError("point_surface", "label " + std::to_string(s) + " at point " +
-                                                std::to_string(i) + " is not in [-1, " +
-                                                std::to_string(surface_count) + ")");
-    const float* p = points + 3 * i;
-    if (s >= 0 && std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]))
-      members[s].push_back(std::int32_t(i));
-  }
+  auto members = surface_members(points, point_surface, count, surface_count);
   RampsResult result;
   const double tan_min = std::tan(o.min_slope_deg * kPi / 180.0);
   const double tan_max = std::tan(o.max_slope_deg * kPi / 180.0);
