@@ -23,7 +23,7 @@ import numpy as np
 
 from .errors import ParameterError
 
-__all__ = ["Stance", "SlideResult", "stance_slide", "foot_contact", "sole_penetration"]
+__all__ = ["Stance", "SlideResult", "stance_slide", "foot_contact", "sole_penetration", "mask_runs"]
 
 HEEL, BALL_MEDIAL, BALL_LATERAL, TOE = 0, 3, 4, 5
 SIDES = ("left", "right")
@@ -102,7 +102,7 @@ def foot_contact(foot_points, floor=0.0, contact_tolerance: float = 0.002,
     toe = p[:, :, TOE, 2] - fl
     down = np.minimum(np.minimum(heel, ball), toe) <= contact_tolerance
     for s in range(2):
-        for a, b in _runs(down[:, s]):
+        for a, b in mask_runs(down[:, s]):
             if b - a < min_frames:
                 down[a:b, s] = False
     return down
@@ -131,7 +131,7 @@ def stance_slide(foot_points, contact=None, floor=0.0, contact_tolerance: float 
         heel = p[:, s, HEEL]
         ball = 0.5 * (p[:, s, BALL_MEDIAL] + p[:, s, BALL_LATERAL])
         toe = p[:, s, TOE]
-        for a, b in _runs(contact[:, s]):
+        for a, b in mask_runs(contact[:, s]):
             raised = heel[a:b, 2] > ball[a:b, 2] + heel_off_margin
             # first frame from which on the heel stays raised to the end of the stance
             k = b
@@ -157,7 +157,8 @@ def sole_penetration(foot_points, floor=0.0) -> float:
     return float(max(0.0, -(p[..., 2] - fl[:, :, None]).min()))
 
 
-def _runs(mask):
+def mask_runs(mask):
+    """The runs of True in a 1-D mask as (start, stop) index pairs, stop exclusive."""
     out, start = [], None
     for i, v in enumerate(list(mask) + [False]):
         if v and start is None:
