@@ -2,7 +2,6 @@
 imported scan, and the sidebar panel listing the model's surfaces, flights and ramps."""
 import os
 import threading
-import traceback
 import types
 
 import bpy
@@ -10,6 +9,7 @@ from bpy.app.handlers import persistent
 from bpy.props import BoolProperty, FloatProperty
 
 from ..core.errors import AsiswalkError
+from .reporting import report_failure
 from . import environment_display as display
 from . import scan_import
 
@@ -120,14 +120,8 @@ class ASISWALK_OT_build_environment(bpy.types.Operator):
             return {"CANCELLED"}
         try:
             model = build_with_progress(context, scan)
-        except AsiswalkError as exc:
-            self.report({"ERROR"}, str(exc))
-            return {"CANCELLED"}
-        except Exception as exc:  # noqa: BLE001 - a bug: one line here, the trace in the console
-            traceback.print_exc()
-            self.report({"ERROR"}, "Build Environment failed unexpectedly (%s: %s); the system "
-                        "console has the details" % (type(exc).__name__, exc))
-            return {"CANCELLED"}
+        except Exception as exc:  # noqa: BLE001 - asiswalk errors and bugs alike: one line
+            return report_failure(self, "Build Environment", exc)
         return self._finish(context, scan, model)
 
     # Interactive: the build runs on a thread, progress on a timer, Esc cancels.
@@ -181,14 +175,8 @@ class ASISWALK_OT_build_environment(bpy.types.Operator):
             path = display.default_model_path(scan) if self.save_model else ""
             if path:
                 model.save(bpy.path.abspath(path))
-        except AsiswalkError as exc:
-            self.report({"ERROR"}, str(exc))
-            return {"CANCELLED"}
-        except Exception as exc:  # noqa: BLE001 - a bug: one line here, the trace in the console
-            traceback.print_exc()
-            self.report({"ERROR"}, "Build Environment failed unexpectedly (%s: %s); the system "
-                        "console has the details" % (type(exc).__name__, exc))
-            return {"CANCELLED"}
+        except Exception as exc:  # noqa: BLE001 - asiswalk errors and bugs alike: one line
+            return report_failure(self, "Build Environment", exc)
         display.remember_model(scan, model, path)
         collection = display.show_environment(context.scene, scan, model, self.point_radius)
         counts = model.summary()["counts"]

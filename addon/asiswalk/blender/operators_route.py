@@ -6,14 +6,13 @@ drawn as curves in the collection "asiswalk route <scan>" (replaced on each run)
 path curve carries its costs as custom properties (``asiswalk_weighted_cost``,
 ``asiswalk_length_m``, ``asiswalk_narrow_length_m``, ``asiswalk_cost`` = [d_i, b_i]).
 """
-import traceback
 
 import bpy
 import numpy as np
 from bpy.props import (BoolProperty, EnumProperty, FloatProperty, IntProperty,
                        PointerProperty)
 
-from ..core.errors import AsiswalkError
+from .reporting import report_failure
 from . import environment_display as display
 
 ROUTE_PREFIX = "asiswalk route "
@@ -167,14 +166,8 @@ class ASISWALK_OT_find_route(bpy.types.Operator):
             start = np.array(settings.start.matrix_world.translation, dtype=np.float64)
             goal = np.array(settings.goal.matrix_world.translation, dtype=np.float64)
             route = find_route(model, start, goal, settings.route_options())
-        except AsiswalkError as exc:
-            self.report({"ERROR"}, str(exc))
-            return {"CANCELLED"}
-        except Exception as exc:  # noqa: BLE001 - a bug: one line here, the trace in the console
-            traceback.print_exc()
-            self.report({"ERROR"}, "Find Route failed unexpectedly (%s: %s); the system "
-                        "console has the details" % (type(exc).__name__, exc))
-            return {"CANCELLED"}
+        except Exception as exc:  # noqa: BLE001 - asiswalk errors and bugs alike: one line
+            return report_failure(self, "Find Route", exc)
         collection = show_route(scene, scan, model, route)
         self.report({"INFO"}, "Route of %.2f m (cost %.2f) among %d path(s), %d alternative(s) "
                     "in \"%s\"" % (route.path_length_m, route.weighted_cost, route.path_count,

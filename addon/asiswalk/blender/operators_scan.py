@@ -1,12 +1,11 @@
 """File > Import > Laser Scan: the thin operator over ``asiswalk.core.read_scan``."""
 import os
-import traceback
 
 import bpy
 from bpy.props import BoolProperty, CollectionProperty, EnumProperty, FloatProperty, StringProperty
 from bpy_extras.io_utils import ImportHelper
 
-from ..core.errors import AsiswalkError
+from .reporting import report_failure
 from . import scan_import
 
 SCAN_EXTENSIONS = (".ply", ".pcd", ".xyz", ".pts", ".txt", ".csv", ".las", ".laz", ".e57")
@@ -106,14 +105,8 @@ class ASISWALK_OT_import_scan(bpy.types.Operator, ImportHelper):
         try:
             cloud = read_scan_with_progress(context, paths, self.units,
                                             resolve_origin(self.origin, context.scene))
-        except AsiswalkError as exc:
-            self.report({"ERROR"}, str(exc))
-            return {"CANCELLED"}
-        except Exception as exc:  # noqa: BLE001 - a bug: one line here, the trace in the console
-            traceback.print_exc()
-            self.report({"ERROR"}, "Import Scan failed unexpectedly (%s: %s); the system "
-                        "console has the details" % (type(exc).__name__, exc))
-            return {"CANCELLED"}
+        except Exception as exc:  # noqa: BLE001 - asiswalk errors and bugs alike: one line
+            return report_failure(self, "Import Scan", exc)
         collection = context.collection or context.scene.collection
         name = os.path.splitext(os.path.basename(paths[0]))[0] or "Scan"
         obj = scan_import.create_point_cloud_object(collection, cloud, name)
